@@ -38,6 +38,12 @@ def test_harmonic_model_within_5_percent_of_the_coupled_dynamics(cheap_wells, re
         # the tool amplitude is that of the dynamics to the DF's own accuracy (the dynamic
         # run here is the first, f_n-frozen one; the model's is the coupled one)
         assert res.aot[0].u_max_m == pytest.approx(ref.dynamic.tools[0].u_max, rel=0.2)
+        # three harmonics, no calibrated gain: the mean friction is the solver's own period
+        # mean (Eq. 5 at the peak of a non-sinusoidal slip would overstate the reduction)
+        c3 = dataclasses.replace(case, aot_model="harmonic",
+                                 aot_options={**case.aot_options, "harmonics": 3})
+        res3 = model.run(c3)
+        assert res3.with_aot.hookload - res3.base.hookload == pytest.approx(g_dyn, rel=0.05)
 
 
 def test_harmonic_selected_in_a_case_file(cheap_wells):

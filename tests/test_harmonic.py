@@ -121,6 +121,29 @@ def test_sliding_string_gain_against_the_time_domain():
     assert abs(g_cal / g_td - 1) < 0.08
 
 
+def test_multi_harmonic_gain_converges_in_h_and_eta():
+    """Sliding bar: with the mean of the law the AFT solved, the gain converges as H grows
+    (increments shrink, one sign) and moves towards the exact-Coulomb time domain as the
+    regularisation eta -> 0; the describing function (H = 1) stays 10-25 % short."""
+    h, bar = _bar(4000.0, 400, rop=0.005)
+    td = simulate_bar(h, E * AREA, RHO * AREA, FN, 0.3, 0.3, None, 200, 50e3, 100.0,
+                      rop=0.005)
+    g_td = td.mean_tension_change[0]
+
+    def gain(H, eta):
+        res = hm.solve_tools(bar, 200, 50e3, 100.0, H, eta=eta)
+        assert res.converged
+        return res.hookload_change / g_td
+    seq = np.array([gain(H, 0.1) for H in (1, 3, 5, 9)])
+    steps = np.diff(seq)
+    assert np.all(steps > 0)
+    assert abs(steps[-1]) < 0.5 * abs(steps[0])          # converging, not drifting
+    fine = gain(9, 0.03)
+    assert abs(fine - 1) < abs(seq[-1] - 1)               # eta -> 0: towards Coulomb
+    assert abs(fine - 1) < 0.05
+    assert 0.75 < seq[0] < 0.9
+
+
 def test_bad_input():
     h, bar = _bar(1000.0, 50)
     with pytest.raises(InputError):

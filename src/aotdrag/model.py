@@ -437,7 +437,7 @@ HARMONIC_GAIN = 1.1
 
 
 def harmonic_response(mesh, op, contact_force, tools, harmonics=1, mu_reference=None,
-                      U0=None, gain=HARMONIC_GAIN):
+                      U0=None, gain=HARMONIC_GAIN, eta=None):
     """Frequency-domain axial response of the mesh's string to ``tools`` (AotSpec list):
     :func:`aotdrag.dynamics.harmonic.solve_tools` on the mesh itself (its EA, mass, the
     given contact force f_n (N/m), Eq. 1 friction; top held, bit free, as ``aotdrag
@@ -449,7 +449,24 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=1, mu_reference=
                                      mesh.mu_d, mesh.v0, op.axial_speed, mu_ref=mu_ref,
                                      v_rot=v_rot)
     return harmonic.solve_tools(bar, [a.node for a in tools], [a.force for a in tools],
-                                [a.omega for a in tools], harmonics, U0=U0, gain=gain)
+                                [a.omega for a in tools], harmonics, U0=U0, gain=gain,
+                                **({} if eta is None else {"eta": float(eta)}))
+
+
+def _mean_friction_coefficient(mesh, contact_force, mu_ref, mean_friction):
+    """Axial coefficient per element from a period-mean relative friction per node
+    (N/m of tributary length, + along MD): the node's mean friction over the node's lumped
+    normal force, averaged onto the elements (the rule of
+    :func:`aotdrag.dynamics.string.simulate` for ``mu_effective``)."""
+    h = mesh.h
+    trib, normal = np.zeros(h.size + 1), np.zeros(h.size + 1)
+    for side in (slice(None, -1), slice(1, None)):
+        trib[side] += 0.5 * h
+        normal[side] += 0.5 * contact_force * h
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(normal > 0, mean_friction * trib / np.where(normal > 0, normal, 1.0),
+                         0.0)
+    return np.where(contact_force > 0, mu_ref - 0.5 * (ratio[1:] + ratio[:-1]), mu_ref)
 
 
 def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, info):
@@ -462,12 +479,18 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
     gain = options.get("gain")
     res = harmonic_response(mesh, op, fn, tools, int(options.get("harmonics") or 1), mu_ax0,
                             U0=options.get("_U0"),
-                            gain=HARMONIC_GAIN if gain is None else float(gain))
+                            gain=HARMONIC_GAIN if gain is None else float(gain),
+                            eta=options.get("eta"))
     if isinstance(options.get("_state"), dict):
         options["_state"]["U0"] = res.U     # warm start of the next mean-field iteration
     vel_e = 0.5 * (res.velocity_amplitude[1:] + res.velocity_amplitude[:-1])
     env_e = 0.5 * (res.envelope[1:] + res.envelope[:-1])
-    if op.rotary_speed > 0:
+    if res.harmonics > 1 and op.rotary_speed == 0:
+        # several harmonics: the slip is no sinusoid, so Eq. 5 at its peak velocity is not
+        # its mean; take the solver's own period mean of Eq. 1 along the synthesised slip,
+        # per node over the node's lumped normal force, as the dynamics' coupling does
+        mu_ax, mu_t = _mean_friction_coefficient(mesh, fn, mu_ax0, res.mean_friction), mu_t0
+    elif op.rotary_speed > 0:
         v_rot = op.rotary_speed * 0.5 * mesh.contact_od
         mu_ax, mu_t = _averaged_with_rotation(op.axial_speed, vel_e, v_rot, mesh.mu_s,
                                               mesh.mu_d, mesh.v0)

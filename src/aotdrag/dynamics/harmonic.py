@@ -66,7 +66,7 @@ from scipy.linalg import solve_banded
 
 from ..errors import InputError
 from .envelope import DEFAULT_THRESHOLD, influence_extent
-from .harmonic_aft import _aft, exact_mean_friction, harmonic_balance, samples, time_history
+from .harmonic_aft import harmonic_balance, mean_friction, samples, time_history
 from .harmonic_base import (
     ETA,
     HarmonicBar,
@@ -423,14 +423,10 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
         env_sq += env ** 2
         vel_sq += vel ** 2
         if len(active) == 1:
-            if bar.rotating:
-                amp = w * np.sqrt(np.sum((np.arange(1, H + 1) * np.abs(sol.U)) ** 2, axis=1))
-                eps = np.where(bar.v_rot > 0, bar.v_rot, np.maximum(eta * amp, 1e-300))
-                f0 = _aft(bar, sol.U, w, nt, eps, False)[0][:, 0].real
-            elif H == 1 and bar.coulomb:
+            if H == 1 and bar.coulomb and not bar.rotating:
                 f0 = _eq5_node_mean(bar, vel)       # Eq. 5 in closed form
-            else:
-                f0 = exact_mean_friction(bar, sol.U, w)
+            else:                                   # the mean of the law the AFT solved
+                f0 = mean_friction(bar, sol.U, w, eta)
         inf = influence_extent(bar.s, env, k, threshold)
         tools.append(ToolHarmonic(k, float(F), float(w), inf.length, inf.u_max, inf.left,
                                   inf.right, tuple(inf.at_boundary), sol.iterations,

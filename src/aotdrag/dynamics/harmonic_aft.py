@@ -16,7 +16,8 @@ import numpy as np
 from ..errors import InputError
 from .harmonic_base import ETA, HarmonicBar, _apply_k, _newton, _Solve, _System, _with_continuation
 
-__all__ = ["exact_mean_friction", "harmonic_balance", "samples", "time_history"]
+__all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regularisation",
+           "samples", "time_history"]
 
 
 # --------------------------------------------------------------------------------------
@@ -67,6 +68,33 @@ def _aft(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray
     return F, G, w
 
 
+def regularisation(bar: HarmonicBar, U: np.ndarray, omega: float, eta: float = ETA):
+    """Width eps_i (m/s) of the regularised sign w / sqrt(w^2 + eps_i^2) at each node:
+    ``eta`` times the node's RMS-equivalent velocity amplitude omega sqrt(sum (k |U_k|)^2)
+    (floored at 1e-9 of the largest); with rotation the surface speed v_rot, which
+    regularises the law physically."""
+    kk = np.arange(1, U.shape[1] + 1)
+    amp = omega * np.sqrt(np.sum((kk * np.abs(U)) ** 2, axis=1))
+    floor = 1e-9 * max(float(np.max(amp)), 1e-300)
+    eps = np.maximum(eta * amp, floor)
+    if bar.rotating:
+        eps = np.where(bar.v_rot > 0, bar.v_rot, eps)
+    return eps
+
+
+def mean_friction(bar: HarmonicBar, U: np.ndarray, omega: float, eta: float = ETA):
+    """Period-mean relative friction per node (N) of the law the AFT solve used (the
+    regularised Eq. 1 with :func:`regularisation`): the k = 0 harmonic of the same
+    evaluation. The mean must come from the law that shaped the solution: the unregularised
+    sign along a solution of the regularised law (:func:`exact_mean_friction`) counts its
+    near-stick creep at full capacity, and then does not converge as H grows (on a sliding
+    4 km bar, H = 3, 5, 7, 13 gave 0.93, 0.93, 0.90, 0.88 of the time domain's gain; with
+    this mean 0.99, 1.03, 1.05, 1.06 at eta = 0.1, 0.96, 1.00, 1.02, 1.03 at eta = 0.03)."""
+    H = U.shape[1]
+    return _aft(bar, U, omega, samples(H, eta), regularisation(bar, U, omega, eta),
+                False)[0][:, 0].real
+
+
 def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, harmonics=5,
                      *, eta=ETA, tol=1e-6, max_iter=40, U0=None) -> _Solve:
     """H-harmonic balance with AFT friction for one tool at ``node`` (module docstring).
@@ -100,12 +128,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
         return X[:, :H] + 1j * X[:, H:]
 
     def eps_of(U):
-        amp = omega * np.sqrt(np.sum((kk * np.abs(U)) ** 2, axis=1))
-        floor = 1e-9 * max(float(np.max(amp)), 1e-300)
-        eps = np.maximum(eta * amp, floor)
-        if bar.rotating:     # the rotation regularises the law physically
-            eps = np.where(bar.v_rot > 0, bar.v_rot, eps)
-        return eps
+        return regularisation(bar, U, omega, eta)
 
     def res_jac(x, alpha):
         U = unpack(x)
