@@ -4,8 +4,9 @@ Run:  NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 PYTHONPATH=src .venv/bin/python
           benchmarks/bench_harmonic.py [--family] [--speed] [--cache FILE]
 
 --family: every well of ``tests/well_family.py`` plus the case study: hookload gain of each
-  AOT model (averaged = the paper's Eq. 5-11; harmonic = frequency-domain U(x), the default
-  calibrated gain; df_4_over_pi = the same with the harmonic-balance gain 4/pi)
+  AOT model (averaged = the paper's Eq. 5-11; harmonic = the default, three harmonics with
+  AFT friction; harmonic_h1 = the describing function with the calibrated gain 1.1;
+  df_4_over_pi = the same with the harmonic-balance gain 4/pi)
   against the coupled dynamics (``analysis.validation.compare_depth``, mean-field fixed point,
   the reference), at the case's own mesh. Results are cached per well in ``--cache``
   (JSON, default out/harmonic-family.json): a second run only computes what is missing.
@@ -67,8 +68,9 @@ def reference(case) -> dict:
 
 #: the AOT models compared: column name -> (aot_model kind, options)
 MODELS = {"averaged": ("averaged", {}),
-          "harmonic": ("harmonic", {}),
-          "df_4_over_pi": ("harmonic", {"gain": 4 / math.pi})}
+          "harmonic": ("harmonic", {}),                       # the default: H = 3
+          "harmonic_h1": ("harmonic", {"harmonics": 1}),      # describing function, gain 1.1
+          "df_4_over_pi": ("harmonic", {"harmonics": 1, "gain": 4 / math.pi})}
 
 
 def models(case) -> dict:

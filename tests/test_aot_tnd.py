@@ -76,6 +76,7 @@ string:
   - {{name: DP, length: to surface, od: 0.127, id: 0.1086, linear_mass: 30}}
 operation: {{mode: slide, bit_depth: {length} m, wob: 0, rop: 0}}
 model: {{element_length: 1 m}}
+aot_model: averaged
 """
     p = tmp_path / "h.yaml"
     p.write_text(text)

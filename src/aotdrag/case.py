@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, get_args
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
+from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
+                      model_validator)
 
 from . import survey as _survey
 from .aot import MODELS as AOT_MODELS
@@ -132,11 +133,13 @@ class ModelIn(_Strict):
 
 
 class AotModelIn(_Strict):
-    kind: Literal[AOT_MODELS] = "averaged"
+    kind: Literal[AOT_MODELS] = "harmonic"
     factor: Num | None = None   # uniform: friction multiplier
     profile: Literal["linear", "convex"] = "linear"   # U(x): Eq. 6, or the dynamics' shape
     cut: Literal["balance", "truncate"] = "balance"   # zone cut by the bit or the surface
     constants: str | dict | None = None   # Eq. 11 alpha, beta, a, b: file or mapping
+    harmonics: Annotated[int, Field(ge=1, le=15)] | None = None   # harmonic: H (default model's)
+    eta: Annotated[float, Field(gt=0, le=0.5)] | None = None   # harmonic: sign regularisation
 
 
 class BroomstickIn(_Strict):
@@ -222,7 +225,7 @@ class CaseIn(_Strict):
     string: list[ComponentIn]
     operation: OperationIn
     model: ModelIn = ModelIn()
-    aot_model: Literal[AOT_MODELS] | AotModelIn = "averaged"
+    aot_model: Literal[AOT_MODELS] | AotModelIn = "harmonic"
     broomstick: BroomstickIn | None = None
     limits: LimitsIn | None = None
     notes: Any = None
@@ -240,7 +243,7 @@ class Case:
     operation: Operation
     model: str = "soft"
     element_length: float = 1.0
-    aot_model: str = "averaged"
+    aot_model: str = "harmonic"
     aot_options: dict = field(default_factory=dict)
     broomstick: dict | None = None
     source: str | None = None
@@ -541,7 +544,9 @@ def _build(raw: CaseIn, doc, where: _Where, base_dir) -> Case:
                 fluid_density=fluid_density, operation=operation, model=raw.model.string,
                 element_length=element_length, aot_model=am.kind,
                 aot_options={"factor": am.factor, "profile": am.profile, "cut": am.cut,
-                             "constants": _constants(am.constants, base_dir, where)},
+                             "constants": _constants(am.constants, base_dir, where),
+                             **{k: v for k, v in (("harmonics", am.harmonics),
+                                                  ("eta", am.eta)) if v is not None}},
                 broomstick=broom,
                 source=source, warnings=tuple(warnings),
                 limits=_limits(raw.limits, q, [c.name for c in comps], source, where.doc))

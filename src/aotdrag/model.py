@@ -429,44 +429,99 @@ def _zone_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, info):
     return mu_ax, mu_t, info, np.sqrt(u_sq)
 
 
-#: First-harmonic friction gain of the ``harmonic`` AOT model's describing function: 4/pi
-#: is the harmonic-balance value, which is 7 % short on average of the coupled dynamics'
-#: hookload gain over the well family (docs/aot-models.md); 1.1, from a scan over the
-#: family (1.0 / 1.1 / 1.15), brings the mean to -1.4 % (21 of 23 wells within 5 %).
+#: First-harmonic friction gain of the ``harmonic`` AOT model's describing function
+#: (``harmonics: 1``): 4/pi is the harmonic-balance value, which is 7 % short on average of
+#: the coupled dynamics' hookload gain over the well family (docs/aot-models.md); 1.1, from a
+#: scan over the family (1.0 / 1.1 / 1.15), brings the mean to -1.4 % (21 of 23 wells within
+#: 5 %). Several harmonics need no gain.
 HARMONIC_GAIN = 1.1
+#: Harmonics and sign regularisation of the ``harmonic`` model by default: the cheapest
+#: setting within 5 % of the coupled dynamics on every well of the family and the hold-out
+#: family (docs/aot-models.md: 33 of 33, max 3.6 %; H = 1: 31 of 33, max 10.8 %).
+HARMONIC_HARMONICS = 3
+HARMONIC_ETA = 0.05
+#: Elements per wavelength 2 pi c / (H omega) of the highest harmonic on the frequency
+#: domain's own grid (independent of the T&D mesh, so the answer does not move with it).
+HARMONIC_ELEMENTS_PER_WAVELENGTH = 20
 
 
-def harmonic_response(mesh, op, contact_force, tools, harmonics=1, mu_reference=None,
-                      U0=None, gain=HARMONIC_GAIN, eta=None):
-    """Frequency-domain axial response of the mesh's string to ``tools`` (AotSpec list):
-    :func:`aotdrag.dynamics.harmonic.solve_tools` on the mesh itself (its EA, mass, the
-    given contact force f_n (N/m), Eq. 1 friction; top held, bit free, as ``aotdrag
-    dynamic``), slip = the operation's axial speed, rotation as the surface speed."""
+def default_harmonics(op) -> int:
+    """Harmonics of the ``harmonic`` model when the case does not set them:
+    :data:`HARMONIC_HARMONICS` while the string slides or rotates; one (the describing
+    function) when it neither slides nor rotates, where the multi-harmonic AFT does not
+    converge (stick: every node's slip reverses about zero and the regularised sign has
+    no scale but eta times the amplitude itself)."""
+    return HARMONIC_HARMONICS if (op.axial_speed != 0 or op.rotary_speed > 0) else 1
+
+
+def harmonic_grid(mesh, contact_force, mu_reference, tools, harmonics):
+    """The frequency domain's axial grid (:func:`aotdrag.dynamics.string.axial_grid`):
+    near-uniform elements of 1/:data:`HARMONIC_ELEMENTS_PER_WAVELENGTH` of the shortest
+    wavelength of the highest harmonic, a node at each tool, and per element the mass,
+    compliance and friction capacity of the mesh over the same span."""
+    from .dynamics.string import axial_grid
+    c = float(np.min(np.sqrt(np.asarray(mesh.ea, float) / np.asarray(mesh.mass, float))))
+    omega = max(a.omega for a in tools)
+    h = 2 * np.pi * c / (int(harmonics) * omega) / HARMONIC_ELEMENTS_PER_WAVELENGTH
+    return axial_grid(mesh.md, mesh.h, mesh.ea, mesh.mass, contact_force, mesh.mu_s,
+                      mesh.mu_d, mesh.v0, mu_reference, [a.md for a in tools], h)
+
+
+def _length_mean(md, h, values, md_new):
+    """Length-weighted mean of per-element ``values`` over the elements of ``md_new``."""
+    cum = np.concatenate([[0.0], np.cumsum(np.asarray(values, float) * h)])
+    return np.diff(np.interp(md_new, md, cum)) / np.diff(md_new)
+
+
+def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONICS,
+                      mu_reference=None, U0=None, gain=HARMONIC_GAIN, eta=None):
+    """Frequency-domain axial response of the case's string to ``tools`` (AotSpec list):
+    :func:`aotdrag.dynamics.harmonic.solve_tools` on :func:`harmonic_grid` (the mesh's EA,
+    mass, the given contact force f_n (N/m), Eq. 1 friction; top held, bit free, as
+    ``aotdrag dynamic``), slip = the operation's axial speed, rotation as the surface
+    speed. Returns (HarmonicResult on the grid, the grid)."""
     from .dynamics import harmonic
     mu_ref, _ = base_friction(mesh, op) if mu_reference is None else (mu_reference, None)
-    v_rot = op.rotary_speed * 0.5 * mesh.contact_od if op.rotary_speed > 0 else None
-    bar = harmonic.bar_from_elements(mesh.h, mesh.ea, mesh.mass, contact_force, mesh.mu_s,
-                                     mesh.mu_d, mesh.v0, op.axial_speed, mu_ref=mu_ref,
-                                     v_rot=v_rot)
-    return harmonic.solve_tools(bar, [a.node for a in tools], [a.force for a in tools],
-                                [a.omega for a in tools], harmonics, U0=U0, gain=gain,
-                                **({} if eta is None else {"eta": float(eta)}))
+    active = [a for a in tools if a.force > 0]
+    grid = harmonic_grid(mesh, contact_force, mu_ref, active, harmonics)
+    v_rot = None
+    if op.rotary_speed > 0:
+        v_rot = _length_mean(mesh.md, mesh.h, op.rotary_speed * 0.5 * mesh.contact_od,
+                             grid.md)
+    eta = HARMONIC_ETA if eta is None else float(eta)
+    # U(x) from kinetic Coulomb friction (mu_d): the tool's velocity amplitude is tens of
+    # V0 over its zone, so Eq. 1's static peak acts only at the instants of reversal, and
+    # the AFT with mu_s > mu_d does not converge robustly (docs/aot-models.md); the period
+    # mean below is that of the full Eq. 1 along this slip
+    bar = harmonic.bar_from_elements(grid.h, grid.ea, grid.mass, grid.contact_force,
+                                     grid.mu_d, grid.mu_d, grid.v0, op.axial_speed,
+                                     mu_ref=grid.mu_ref, v_rot=v_rot)
+    res = harmonic.solve_tools(bar, grid.tool_nodes, [a.force for a in active],
+                               [a.omega for a in active], harmonics, U0=U0, gain=gain, eta=eta)
+    if len(active) == 1 and res.harmonics > 1 and np.any(grid.mu_s != grid.mu_d):
+        from .dynamics.harmonic_aft import mean_friction
+        full = harmonic.bar_from_elements(grid.h, grid.ea, grid.mass, grid.contact_force,
+                                          grid.mu_s, grid.mu_d, grid.v0, op.axial_speed,
+                                          mu_ref=grid.mu_ref, v_rot=v_rot)
+        trib = np.zeros(grid.h.size + 1)
+        trib[:-1] += 0.5 * grid.h
+        trib[1:] += 0.5 * grid.h
+        res.mean_friction = mean_friction(full, res.U[0], active[0].omega, eta) / trib
+    return res, grid
 
 
-def _mean_friction_coefficient(mesh, contact_force, mu_ref, mean_friction):
-    """Axial coefficient per element from a period-mean relative friction per node
-    (N/m of tributary length, + along MD): the node's mean friction over the node's lumped
-    normal force, averaged onto the elements (the rule of
+def _node_coefficient_change(grid, mean_friction):
+    """Reduction of the axial coefficient per grid node: the node's period-mean relative
+    friction over its lumped normal force (the rule of
     :func:`aotdrag.dynamics.string.simulate` for ``mu_effective``)."""
-    h = mesh.h
+    h, fn = grid.h, grid.contact_force
     trib, normal = np.zeros(h.size + 1), np.zeros(h.size + 1)
     for side in (slice(None, -1), slice(1, None)):
         trib[side] += 0.5 * h
-        normal[side] += 0.5 * contact_force * h
+        normal[side] += 0.5 * fn * h
     with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(normal > 0, mean_friction * trib / np.where(normal > 0, normal, 1.0),
-                         0.0)
-    return np.where(contact_force > 0, mu_ref - 0.5 * (ratio[1:] + ratio[:-1]), mu_ref)
+        return np.where(normal > 0, mean_friction * trib / np.where(normal > 0, normal, 1.0),
+                        0.0)
 
 
 def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, info):
@@ -477,19 +532,21 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
     fn = options.get("_contact_force")
     fn = base.contact_force if fn is None else fn
     gain = options.get("gain")
-    res = harmonic_response(mesh, op, fn, tools, int(options.get("harmonics") or 1), mu_ax0,
-                            U0=options.get("_U0"),
-                            gain=HARMONIC_GAIN if gain is None else float(gain),
-                            eta=options.get("eta"))
+    res, grid = harmonic_response(
+        mesh, op, fn, tools, int(options.get("harmonics") or default_harmonics(op)), mu_ax0,
+        U0=options.get("_U0"), gain=HARMONIC_GAIN if gain is None else float(gain),
+        eta=options.get("eta"))
     if isinstance(options.get("_state"), dict):
         options["_state"]["U0"] = res.U     # warm start of the next mean-field iteration
-    vel_e = 0.5 * (res.velocity_amplitude[1:] + res.velocity_amplitude[:-1])
-    env_e = 0.5 * (res.envelope[1:] + res.envelope[:-1])
+    md_e = mesh.md_e
+    vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
+    env_e = np.interp(md_e, grid.md, res.envelope)
     if res.harmonics > 1 and op.rotary_speed == 0:
         # several harmonics: the slip is no sinusoid, so Eq. 5 at its peak velocity is not
         # its mean; take the solver's own period mean of Eq. 1 along the synthesised slip,
         # per node over the node's lumped normal force, as the dynamics' coupling does
-        mu_ax, mu_t = _mean_friction_coefficient(mesh, fn, mu_ax0, res.mean_friction), mu_t0
+        change = np.interp(md_e, grid.md, _node_coefficient_change(grid, res.mean_friction))
+        mu_ax, mu_t = np.where(fn > 0, mu_ax0 - change, mu_ax0), mu_t0
     elif op.rotary_speed > 0:
         v_rot = op.rotary_speed * 0.5 * mesh.contact_od
         mu_ax, mu_t = _averaged_with_rotation(op.axial_speed, vel_e, v_rot, mesh.mu_s,

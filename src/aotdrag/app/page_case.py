@@ -123,8 +123,10 @@ def _operation_section(doc, system):
                                                     system, "model.element_length")),
                       min_value=0.0, key=key,
                       on_change=_set_path(("model", "element_length"), key, "length"))
-    am = doc.get("aot_model", "averaged")
-    kind = am.get("kind", "averaged") if isinstance(am, dict) else am
+    from ..case import AotModelIn
+    default = AotModelIn.model_fields["kind"].default       # the schema's default model
+    am = doc.get("aot_model", default)
+    kind = am.get("kind", default) if isinstance(am, dict) else am
     from ..model import AOT_FRICTION
     kinds = list(AOT_FRICTION)
     key = f"aot_model_{rev}"

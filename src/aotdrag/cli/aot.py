@@ -85,7 +85,7 @@ def _aot(case, changes, out_dir, units):
     if out_dir is not None and res.with_aot is not None:
         plots.save(plots.aot_friction(res, units), Path(out_dir) / "aot_friction")
         compare = {kind: model.run(c.replace(aot_model=kind))
-                   for kind in ("averaged", "wicks", "newman")}
+                   for kind in ("harmonic", "averaged", "wicks", "newman")}
         plots.save(plots.aot_models(compare, units, title=f"{c.name}: AOT models"),
                    Path(out_dir) / "aot_models")
 
