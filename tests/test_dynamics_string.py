@@ -246,8 +246,8 @@ def test_fixed_bit_moves_the_gain_to_the_bit(case_study):
 def test_bad_input(straight):
     case, mesh, base = straight
     op = case.operation
-    with pytest.raises(InputError, match="rotation"):
-        simulate(mesh, base, Operation("rotate_off_bottom", LENGTH))
+    with pytest.raises(InputError, match="rotates"):   # rotation is smooth: no v_reg
+        simulate(mesh, base, Operation("rotate_off_bottom", LENGTH), v_reg=0.01)
     with pytest.raises(InputError, match="contact_force"):
         simulate(mesh, base.contact_force[:-1], op)
     with pytest.raises(InputError, match="contact_force"):

@@ -44,6 +44,26 @@ Optional regularisation ``v_reg`` (m/s): the friction force ``-mu_k N V/(|V| + v
 solved implicitly node by node (closed-form root of a quadratic: no libm call), which
 tends to the projection as ``v_reg -> 0``.
 
+Rotation
+--------
+With the pipe rotating at surface speed ``v_rot`` (rotary speed x contact radius, lumped
+per node like v0), the contact always slides: the friction vector ``-mu(s) N (w, v_rot)/s``
+opposes the total slip, ``w = V + u'`` the axial slip, ``s = sqrt(w^2 + v_rot^2)`` its
+magnitude and ``mu(s)`` Eq. 1 (no stick).  The axial friction ``-mu(s) N w / s`` is smooth
+and is solved implicitly per node like the regularised modes (backward Euler on the
+friction impulse): with ``beta(s) = dt mu(s) N_i / m_i`` the speed ``a = |V|`` solves::
+
+    g(a) = a + beta(s(a)) a / s(a) = |V*|,     V = sgn(V*) a                   (rotating)
+
+``g`` is increasing (for mu_s = mu_d concave, with ``g(0) = 0``), so the root is unique
+in ``[0, |V*|]``; it is found by Newton from the lower bound ``max(|V*| - b_s,
+|V*| / (1 + b_s / v_rot))`` (Newton from below on a concave function approaches the root
+monotonically), safeguarded by bisection on the bracket (for Eq. 1 with mu_s != mu_d,
+where ``g`` need not be concave).  The impulse never reverses the slip and only removes
+energy, so the CFL step stays the only limit.  A node with ``v_rot = 0`` falls back to
+the Coulomb projection.  The reference coefficient of a rotating string is the axial part
+of the static split, ``mu(s_0) V / s_0`` (:func:`aotdrag.tnd.operations.friction_split`).
+
 This module is the compiled kernel (:func:`advance_period`) and the lumping of the node
 quantities it needs (:func:`node_friction`).  The problem set-up and the periodic driver
 shared by the straight bar and the case mesh are in :mod:`aotdrag.dynamics.periodic`.
@@ -64,8 +84,13 @@ from ..errors import InputError
 
 __all__ = ["NodeFriction", "advance_period", "node_friction"]
 
-#: Kernel modes: exact projection (mu_s = mu_d), with Eq. 1, regularised, both.
+#: Kernel modes: exact projection (mu_s = mu_d), with Eq. 1, regularised, both; rotating
+#: (always sliding, implicit), rotating with Eq. 1.
 _MODE_EXACT, _MODE_STRIBECK, _MODE_REG, _MODE_REG_STRIBECK = 0, 1, 2, 3
+_MODE_ROT, _MODE_ROT_STRIBECK = 4, 5
+#: Newton iterations at most per node and step of the rotating modes (2-4 are typical;
+#: the bisection safeguard halves the bracket at worst).
+_ROT_ITER = 60
 
 
 # --------------------------------------------------------------------------------------
@@ -73,8 +98,53 @@ _MODE_EXACT, _MODE_STRIBECK, _MODE_REG, _MODE_REG_STRIBECK = 0, 1, 2, 3
 # --------------------------------------------------------------------------------------
 
 @njit(inline="always", error_model="numpy", fastmath=False)
-def _project(Vs, bs, bd, bx, iv0, vreg, mode):
+def _rotating(Vs, bs, bd, bx, iv0, vr, stribeck):
+    """Axial slip velocity after the implicit friction impulse of a rotating pipe: the
+    root a of ``a + beta(s) a / s = |V*|`` with ``s = sqrt(a^2 + vr^2)`` (module docstring),
+    signed like V*."""
+    c = abs(Vs)
+    if vr <= 0.0:       # no rotation at this node: the Coulomb projection (mode 0 / 1)
+        kd = bd + bx * np.exp(-c * iv0) if stribeck else bd
+        sl = Vs - min(max(Vs, -kd), kd)
+        return sl if c > bs else 0.0
+    if c == 0.0 or bs == 0.0:
+        return Vs
+    lo, hi = 0.0, c
+    x = max(c - bs, c / (1.0 + bs / vr))      # g(x) <= c: a lower bound of the root
+    for _ in range(_ROT_ITER):
+        s = np.sqrt(x * x + vr * vr)
+        if stribeck:
+            ex = np.exp(-s * iv0)
+            beta = bd + bx * ex
+            dbeta = -bx * iv0 * ex * x / s
+        else:
+            beta = bd
+            dbeta = 0.0
+        r = x + beta * x / s - c
+        if r > 0.0:
+            hi = x
+        elif r < 0.0:
+            lo = x
+        else:
+            break
+        dg = 1.0 + dbeta * x / s + beta * vr * vr / (s * s * s)
+        xn = x - r / dg if dg > 0.0 else 0.5 * (lo + hi)
+        if not (lo <= xn <= hi):
+            xn = 0.5 * (lo + hi)
+        if abs(xn - x) <= 1e-14 * c:
+            x = xn
+            break
+        x = xn
+    return x if Vs >= 0.0 else -x
+
+
+@njit(inline="always", error_model="numpy", fastmath=False)
+def _project(Vs, bs, bd, bx, iv0, vreg, vr, mode):
     """Slip velocity after the friction impulse (see module docstring)."""
+    if mode == 4:
+        return _rotating(Vs, bs, bd, bx, iv0, vr, False)
+    if mode == 5:
+        return _rotating(Vs, bs, bd, bx, iv0, vr, True)
     if mode == 0:
         return Vs - min(max(Vs, -bs), bs)
     a = abs(Vs)
@@ -94,12 +164,12 @@ def _project(Vs, bs, bd, bx, iv0, vreg, mode):
 
 
 @njit(inline="always", error_model="numpy", fastmath=False)
-def _nodes(mode, full, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg, rop, dt,
-           umin, umax, usum, vmin, vmax, fsum, wsum):
+def _nodes(mode, full, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vr, vreg, rop,
+           dt, umin, umax, usum, vmin, vmax, fsum, wsum):
     for i in range(nn):
         vo = v[i]
         Vs = rop + vo + cf[i] * (Np[i + 1] - Np[i] + fext[i]) + dvs[i]
-        Vn = _project(Vs, bs[i], bd[i], bx[i], iv0[i], vreg, mode)
+        Vn = _project(Vs, bs[i], bd[i], bx[i], iv0[i], vreg, vr[i], mode)
         vn = (Vn - rop) * free[i]
         v[i] = vn
         un = u[i] + dt * vn
@@ -122,12 +192,14 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
     Parameters (arrays per node have n+1 entries, per element n)
     ----------
     mode : 0 exact Coulomb projection (mu_s = mu_d), 1 projection with Eq. 1 (mu_s !=
-        mu_d), 2 / 3 regularised (``vreg``) without / with Eq. 1.
+        mu_d), 2 / 3 regularised (``vreg``) without / with Eq. 1, 4 / 5 rotating (surface
+        speed ``vr``, always sliding) without / with Eq. 1.
     full : also accumulate vmin, vmax, fsum, wsum (the statistics period).
     state : ``(u, v)``: displacement (m) and half-step velocity (m/s) per node, updated.
-    nodes : ``(cf, free, dvs, bs, bd, bx, iv0)`` per node (:class:`NodeFriction`):
-        cf = dt/m_i, free (1.0 or 0.0), dvs = dt mu(ROP) N_i/m_i, bs = dt mu_s N_i/m_i,
-        bd = dt mu_d N_i/m_i, bx = dt (mu_s - mu_d) N_i/m_i, iv0 = 1/V0.
+    nodes : ``(cf, free, dvs, bs, bd, bx, iv0, vr)`` per node (:class:`NodeFriction`):
+        cf = dt/m_i, free (1.0 or 0.0), dvs = dt mu_ref N_i/m_i, bs = dt mu_s N_i/m_i,
+        bd = dt mu_d N_i/m_i, bx = dt (mu_s - mu_d) N_i/m_i, iv0 = 1/V0, vr = surface
+        speed of rotation (m/s; read by modes 4, 5 only).
     ke : EA/h per element, N/m.
     tools : ``(aot_nodes, force, omega, phase)``: tool j adds force[j] sin(omega[j] t +
         phase[j]) at node aot_nodes[j] (tools may share a node and differ in frequency).
@@ -141,7 +213,7 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
     The excitation work over the steps, J.
     """
     u, v = state
-    cf, free, dvs, bs, bd, bx, iv0 = nodes
+    cf, free, dvs, bs, bd, bx, iv0, vr = nodes
     aot_nodes, aot_force, aot_omega, aot_phase = tools
     umin, umax, usum, vmin, vmax, fsum, wsum = stats
     nn = u.shape[0]
@@ -165,32 +237,58 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
         # literal (mode, full) per branch: numba compiles one specialised loop each
         if mode == 0:
             if full:
-                _nodes(0, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(0, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
             else:
-                _nodes(0, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(0, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
         elif mode == 1:
             if full:
-                _nodes(1, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(1, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
             else:
-                _nodes(1, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(1, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
         elif mode == 2:
             if full:
-                _nodes(2, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(2, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
             else:
-                _nodes(2, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(2, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
+        elif mode == 3:
+            if full:
+                _nodes(3, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
+            else:
+                _nodes(3, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
+        elif mode == 4:
+            if full:
+                _nodes(4, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
+            else:
+                _nodes(4, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
         else:
             if full:
-                _nodes(3, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(5, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
             else:
-                _nodes(3, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vreg,
-                       rop, dt, umin, umax, usum, vmin, vmax, fsum, wsum)
+                _nodes(5, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
+                       iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
+                       wsum)
         vnew = 0.0
         for j in range(na):
             vnew += fj[j] * v[aot_nodes[j]]
@@ -215,7 +313,8 @@ class NodeFriction:
     """Per-node inputs of :func:`advance_period` for time step ``dt`` (see its docstring):
     m (kg) and tributary length trib (m) of each node, cf = dt/m, the friction impulse
     bounds bs, bd, bx, dvs (zero at fixed nodes), iv0 = 1/V0, free (1.0 free, 0.0 fixed),
-    and the kernel ``mode`` with its regularisation speed ``vreg``."""
+    the kernel ``mode`` with its regularisation speed ``vreg`` and the surface speed of
+    rotation ``vr`` per node (m/s; zeros without rotation)."""
 
     m: np.ndarray
     trib: np.ndarray
@@ -228,20 +327,28 @@ class NodeFriction:
     free: np.ndarray
     mode: int
     vreg: float
+    vr: np.ndarray | None = None
+
+    @property
+    def rotating(self) -> bool:
+        return self.mode in (_MODE_ROT, _MODE_ROT_STRIBECK)
 
     @property
     def kernel(self) -> tuple:
         """The ``nodes`` tuple of :func:`advance_period`."""
-        return (self.cf, self.free, self.dvs, self.bs, self.bd, self.bx, self.iv0)
+        vr = np.zeros_like(self.cf) if self.vr is None else self.vr
+        return (self.cf, self.free, self.dvs, self.bs, self.bd, self.bx, self.iv0, vr)
 
 
 def node_friction(dt, h, mass_per_length, f_n, mu_s, mu_d, mu_ref, v0, free, stribeck,
-                  v_reg=None) -> NodeFriction:
+                  v_reg=None, v_rot=None) -> NodeFriction:
     """Lumped (half of each element to each end node) mass and Eq. 2 friction bounds per
     node for the explicit step ``dt`` (s). Element arrays (n): h (m), mass_per_length
     (kg/m), f_n (N/m), mu_s, mu_d, mu_ref = mu(ROP) (-), v0 (m/s); ``free`` per node
     (1 free, 0 fixed). ``stribeck``: mu_s != mu_d somewhere; ``v_reg`` (m/s) selects the
-    regularised kernel instead of the exact Coulomb projection."""
+    regularised kernel instead of the exact Coulomb projection; ``v_rot`` (m/s, per
+    element, >= 0) the rotating kernel, with the surface speed lumped per node by length
+    like v0 (``sum v_rot h / 2`` over the tributary length)."""
     n = h.shape[0]
     m = _lump(mass_per_length * h, n)
     trib = _lump(h, n)
@@ -250,6 +357,13 @@ def node_friction(dt, h, mass_per_length, f_n, mu_s, mu_d, mu_ref, v0, free, str
     bd = cf * _lump(mu_d * f_n * h, n) * free
     dvs = cf * _lump(mu_ref * f_n * h, n) * free
     iv0 = 1.0 / (_lump(v0 * h, n) / trib)
+    if v_rot is not None:
+        if v_reg is not None:
+            raise InputError("v_reg has no use when the pipe rotates (rotation makes the "
+                             "friction smooth)", "v_reg")
+        vr = _lump(np.asarray(v_rot, dtype=float) * h, n) / trib
+        mode = _MODE_ROT_STRIBECK if stribeck else _MODE_ROT
+        return NodeFriction(m, trib, cf, bs, bd, bs - bd, dvs, iv0, free, mode, 0.0, vr)
     if v_reg is None:
         mode, vreg = (_MODE_STRIBECK if stribeck else _MODE_EXACT), 0.0
     else:

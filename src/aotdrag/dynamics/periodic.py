@@ -18,6 +18,11 @@ returns the statistics of one more window (:class:`PeriodicResponse`):
   and of the per-node mean displacement is compared with the previous window: the regime
   is periodic when ``max |change| <= tol * max envelope`` (after at least
   ``min_periods``); ``max_periods`` caps the run (``converged`` False, a RuntimeWarning);
+* with a rotating pipe the window-mean total relative friction must also change by at
+  most ``tol`` of its value over :data:`ROTATING_WINDOWS` consecutive windows (floored at
+  :data:`ROTATING_FRICTION_FLOOR` of the kinetic capacity): there the mean friction is a
+  second-order residue of the oscillation (about ``V A / v_rot^2`` of its amplitude), and
+  the envelope test alone stopped the case study at 120 rpm 17 % off the converged gain;
 * one more window with full statistics (optionally cut into ``snapshots`` chunks) gives
   the outputs.
 
@@ -53,6 +58,12 @@ __all__ = [
 ]
 
 _BOUNDARIES = ("fixed", "free")
+#: Rotating pipe: the periodic-regime test also asks the window-mean total friction to
+#: change by at most tol (relative) over this many consecutive windows ...
+ROTATING_WINDOWS = 3
+#: ... relative to its value, floored at this fraction of the total kinetic capacity
+#: sum mu_d N_i (a mean friction of 0, e.g. rotating off bottom, is then reachable).
+ROTATING_FRICTION_FLOOR = 1e-6
 
 
 # --------------------------------------------------------------------------------------
@@ -101,6 +112,7 @@ class AxialProblem:
     window: float
     dt: float
     steps: int
+    v_rot: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -114,7 +126,8 @@ class AxialProblem:
     @classmethod
     def build(cls, h, ea, mass, f_n, mu_s, mu_d, v0, tool_nodes, force, omega, *,
               mu_reference=None, phase=0.0, speed=0.0, top="fixed", bottom="free",
-              window=None, safety=0.9, dt=None, v_reg=None, tool_field="aot_node"):
+              window=None, safety=0.9, dt=None, v_reg=None, v_rot=None,
+              tool_field="aot_node"):
         """Check the inputs and set up the problem.
 
         Parameters
@@ -129,7 +142,9 @@ class AxialProblem:
         force : F_e per tool, N (scalar or one per tool).
         omega : angular frequency per tool, rad/s (scalar or one per tool).
         mu_reference : reference coefficient per element (default mu(speed) of Eq. 1:
-            then the relative friction is exactly Eq. 2).
+            then the relative friction is exactly Eq. 2; with rotation the axial part of
+            the static split mu(s_0) speed / s_0, s_0 = sqrt(speed^2 + v_rot^2), as
+            :func:`aotdrag.tnd.operations.friction_split`).
         phase : phase per tool, rad.   speed : steady slip velocity, m/s.
         top, bottom : ``"fixed"`` or ``"free"`` for node 0 / node n.
         window : excitation window, s (default one period; required when the tools'
@@ -137,6 +152,10 @@ class AxialProblem:
         safety : fraction of the CFL limit min(h/c) used for the time step.
         dt : optional upper bound of the time step, s.
         v_reg : regularisation speed, m/s; None = exact stick/slip projection.
+        v_rot : surface speed of rotation (rotary speed x contact radius) per element, m/s
+            (>= 0; scalar or (n,)); None or all zero = no rotation (the non-rotating
+            kernels, unchanged).  With rotation the contact always slides and the axial
+            friction is -mu(s) N w / s (:mod:`aotdrag.dynamics.axial`).
         tool_field : field named by the errors about the tools.
         """
         h = np.asarray(h, dtype=float)
@@ -197,15 +216,28 @@ class AxialProblem:
         steps = math.ceil(window / dt_max - 1e-12)
         dtv = window / steps
 
-        if mu_reference is None:
+        vr = None
+        if v_rot is not None:
+            vr = _per_element(v_rot, n, "v_rot")
+            if np.any(vr < 0):
+                raise InputError("v_rot must be >= 0 (surface speed of rotation, m/s)",
+                                 "v_rot")
+            if not np.any(vr > 0):
+                vr = None
+        if mu_reference is None and vr is None:
             mu_ref = np.asarray(coefficient(speed, mus, mud, v0e), dtype=float) * np.ones(n)
+        elif mu_reference is None:
+            s0 = np.hypot(speed, vr)
+            mag = np.asarray(coefficient(s0, mus, mud, v0e), dtype=float)
+            mu_ref = np.where(s0 > 0, mag * speed / np.where(s0 > 0, s0, 1.0), 0.0)
         else:
             mu_ref = _per_element(mu_reference, n, "mu_reference")
-        nf = node_friction(dtv, h, rho_a, fn, mus, mud, mu_ref, v0e, free, stribeck, v_reg)
+        nf = node_friction(dtv, h, rho_a, fn, mus, mud, mu_ref, v0e, free, stribeck, v_reg,
+                           vr)
         return cls(h=h, s=np.concatenate([[0.0], np.cumsum(h)]), ea=ea, mass=rho_a,
                    ke=ea / h, contact_force=fn, mu_reference=mu_ref, nodes=nf,
                    tool_nodes=nodes, force=force, omega=omega, phase=phase, speed=speed,
-                   top=top, bottom=bottom, window=window, dt=dtv, steps=steps)
+                   top=top, bottom=bottom, window=window, dt=dtv, steps=steps, v_rot=vr)
 
     def advance(self, full, state, t0, nsteps, stats) -> float:
         """``nsteps`` kernel steps from time ``t0`` (s) on ``state = (u, v)``, updating
@@ -319,9 +351,13 @@ def run_periodic(problem: AxialProblem, *, tol=1e-3, min_periods=3, max_periods=
     total = None
     p = 0
     n_periods = max_periods if fixed_periods is None else int(fixed_periods)
+    rotating = problem.nodes.rotating
+    fric_prev, fric_changes = None, []
+    fric_floor = ROTATING_FRICTION_FLOOR * float(np.sum(problem.nodes.bd * problem.nodes.m)) \
+        / problem.dt
     while p < n_periods:
         st = _statistics(nn)
-        problem.advance(False, state, p * T, M, st)
+        problem.advance(rotating, state, p * T, M, st)
         p += 1
         env = 0.5 * (st[1] - st[0])
         mean = st[2] / M
@@ -329,6 +365,17 @@ def run_periodic(problem: AxialProblem, *, tol=1e-3, min_periods=3, max_periods=
             scale = max(float(np.max(env)), 1e-300)
             change = max(float(np.max(np.abs(env - env_prev))),
                          float(np.max(np.abs(mean - mean_prev)))) / scale
+        if rotating:
+            # the mean axial friction of a rotating pipe is a small second-order residue of
+            # a large oscillation, which the envelope test does not bound: also test the
+            # window mean of the total relative friction (the hookload change, frozen f_n)
+            fric = float(np.sum(st[5] * problem.nodes.m)) / (problem.dt * M)
+            if fric_prev is not None:
+                fric_changes.append(abs(fric - fric_prev) / max(abs(fric), fric_floor))
+                change = max(change, max(fric_changes[-ROTATING_WINDOWS:]))
+                if len(fric_changes) < ROTATING_WINDOWS:
+                    change = max(change, 2 * tol)    # not tested over enough windows yet
+            fric_prev = fric
         changes.append(change)
         if progress is not None:
             if fixed_periods is not None:
@@ -447,7 +494,8 @@ class AxialResult:
 
 
 def simulate_bar(h, ea, mass_per_length, f_n, mu_s, mu_d, v0, aot_node, force, omega,
-                 rop=0.0, top="fixed", bottom="free", *, v_reg=None, safety=0.9, dt=None,
+                 rop=0.0, top="fixed", bottom="free", *, v_reg=None, v_rot=None, safety=0.9,
+                 dt=None,
                  tol=1e-3, min_periods=3, max_periods=2000, threshold=DEFAULT_THRESHOLD,
                  u_init=None, v_init=None, snapshots=0, keep_state=False,
                  fixed_periods=None, progress=None) -> AxialResult:
@@ -468,6 +516,8 @@ def simulate_bar(h, ea, mass_per_length, f_n, mu_s, mu_d, v0, aot_node, force, o
     rop : rate of penetration (global speed along +MD), m/s.
     top, bottom : ``"fixed"`` or ``"free"`` for node 0 / node n.
     v_reg : regularisation speed, m/s; None (default) = exact stick/slip projection.
+    v_rot : surface speed of rotation per element, m/s (scalar or (n,); default None: no
+        rotation).  See :meth:`AxialProblem.build`.
     safety : fraction of the CFL limit min(h/c) used for the time step.
     dt : optional upper bound of the time step, s.
     tol, min_periods, max_periods, fixed_periods, snapshots, u_init, v_init, progress :
@@ -484,7 +534,7 @@ def simulate_bar(h, ea, mass_per_length, f_n, mu_s, mu_d, v0, aot_node, force, o
         raise InputError("omega must be > 0", "omega")
     problem = AxialProblem.build(h, ea, mass_per_length, f_n, mu_s, mu_d, v0, aot_node,
                                  force, omega, speed=rop, top=top, bottom=bottom,
-                                 safety=safety, dt=dt, v_reg=v_reg)
+                                 safety=safety, dt=dt, v_reg=v_reg, v_rot=v_rot)
     r = run_periodic(problem, tol=tol, min_periods=min_periods, max_periods=max_periods,
                      fixed_periods=fixed_periods, snapshots=snapshots, u_init=u_init,
                      v_init=v_init, progress=progress, name="simulate_bar")

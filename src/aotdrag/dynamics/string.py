@@ -26,6 +26,13 @@ Inputs taken from the case
   along (only pressure on shoulders and shear couple it); ``added_mass="internal"`` adds the
   internal mud column ``rho_f pi ID^2/4`` as an upper bound.
 * axial stiffness: ``mesh.ea`` (E times the steel body area).
+* rotation (``drill_rotating``, ``rotate_off_bottom``): the surface speed
+  ``v_rot = rotary speed x contact radius`` per element.  The contact then always slides
+  and the axial friction is ``-mu(s) f_n w / s`` with ``w = V + u'`` and ``s = sqrt(w^2 +
+  v_rot^2)`` (the friction vector opposes the total slip; the rotating kernel of
+  :mod:`aotdrag.dynamics.axial`), and the reference coefficient is the axial part of the
+  static split, ``mu(s_0) V / s_0`` (``TndResult.mu_axial``).  The torque is not modelled
+  dynamically (the rotation is imposed and steady).
 
 Re-discretisation
 -----------------
@@ -98,6 +105,7 @@ class AxialGrid:
     series compliance), mass (kg/m), contact_force f_n (N/m), mu_s, mu_d, v0 (m/s),
     mu_ref (signed reference coefficient of the static state), all integral-preserving
     averages of the mesh elements they cover.  tool_nodes : node index of each tool.
+    v_rot : surface speed of rotation per element (m/s, load-weighted like v0), or None.
     """
 
     md: np.ndarray
@@ -110,6 +118,7 @@ class AxialGrid:
     v0: np.ndarray
     mu_ref: np.ndarray
     tool_nodes: np.ndarray
+    v_rot: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -126,7 +135,7 @@ def _segment_nodes(a, b, target):
 
 
 def axial_grid(md, h, ea, mass, contact_force, mu_s, mu_d, v0, mu_ref, tool_mds,
-               element_length) -> AxialGrid:
+               element_length, v_rot=None) -> AxialGrid:
     """Near-uniform elements of about ``element_length`` (m) with a node at each tool MD.
 
     Inputs per old element (surface -> bit): h (m), ea (N), mass (kg/m), contact_force
@@ -134,9 +143,10 @@ def axial_grid(md, h, ea, mass, contact_force, mu_s, mu_d, v0, mu_ref, tool_mds,
     tools (m).  Each interval between consecutive breakpoints (top, tools, bit) is split
     into ceil(length/element_length) equal elements.  Per new element, with integrals over
     the old elements it covers: mass = int m ds / h, EA = h / int ds/EA, f_n = int f_n ds / h,
-    mu = int mu f_n ds / int f_n ds (length-weighted where f_n = 0), likewise mu_ref and v0.
-    So the total mass, the static compliance and the friction capacity (mu f_n) of every
-    new element equal those of the old string over the same span.
+    mu = int mu f_n ds / int f_n ds (length-weighted where f_n = 0), likewise mu_ref, v0 and
+    the optional surface speed of rotation v_rot (m/s). So the total mass, the static
+    compliance and the friction capacity (mu f_n) of every new element equal those of the
+    old string over the same span.
     """
     md = np.asarray(md, dtype=float)
     s_old = md - md[0]
@@ -174,7 +184,8 @@ def axial_grid(md, h, ea, mass, contact_force, mu_s, mu_d, v0, mu_ref, tool_mds,
                            for t in tool_mds], dtype=np.int64)
     return AxialGrid(md=md[0] + s_new, h=h_new, ea=ea_new, mass=mass_new,
                      contact_force=load / h_new, mu_s=mus, mu_d=mud, v0=v0_new,
-                     mu_ref=weighted(mu_ref), tool_nodes=tool_nodes)
+                     mu_ref=weighted(mu_ref), tool_nodes=tool_nodes,
+                     v_rot=None if v_rot is None else weighted(v_rot))
 
 
 # --------------------------------------------------------------------------------------
@@ -366,8 +377,9 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
         per mesh element; or the :class:`~aotdrag.tnd.result.TndResult` itself (then its
         ``mu_axial`` is also the reference coefficient).
     op : :class:`aotdrag.tnd.operations.Operation`; its axial speed (ROP, trip speed) is
-        the steady slip velocity.  Rotating operations are refused (the axial model has no
-        rotation: InputError).
+        the steady slip velocity; a rotating operation (``drill_rotating``,
+        ``rotate_off_bottom``) adds the surface speed rotary speed x contact radius per
+        element (the contact always slides; see the module docstring).
     tools : AotSpec list (default: the mesh's active tools with F_e > 0).  A tool with zero
         force is not excited; with no excited tool the result is the static state exactly
         (zero envelope, zero mean tension change; no time integration).
@@ -404,10 +416,10 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
                          f"shape {fn.shape}", "contact_force")
     if not np.all(np.isfinite(fn)) or np.any(fn < 0):
         raise InputError("contact_force must be finite and >= 0 (N/m)", "contact_force")
-    if op.rotary_speed > 0:
-        raise InputError(f"the axial dynamic model has no rotation; operation "
-                         f"{op.mode!r} rotates ({op.rotary_speed * 30 / math.pi:g} rpm): use "
-                         f"slide, trip_in or trip_out", "operation.mode")
+    rotating = op.rotary_speed > 0
+    if rotating and v_reg is not None:
+        raise InputError("v_reg has no use when the pipe rotates (rotation makes the "
+                         "friction smooth)", "v_reg")
     if mu_reference is None:
         mu_reference = friction_split(op, 0.5 * mesh.contact_od, mesh.mu_s, mesh.mu_d,
                                       mesh.v0)[0]
@@ -443,7 +455,9 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
     if added_mass == "internal":
         mass = mass + mesh.fluid_density * math.pi / 4 * np.asarray(mesh.id, float) ** 2
     grid = axial_grid(mesh.md, mesh.h, mesh.ea, mass, fn, mesh.mu_s, mesh.mu_d, mesh.v0,
-                      mu_ref, [a.md for a, _ in excited], element_length)
+                      mu_ref, [a.md for a, _ in excited], element_length,
+                      v_rot=op.rotary_speed * np.asarray(mesh.contact_radius, float)
+                      if rotating else None)
     speed = float(op.axial_speed)
     n = grid.n
     common = {"h": grid.h, "element_length": element_length, "top": top, "bottom": bottom,
@@ -472,7 +486,7 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
         grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d, grid.v0,
         grid.tool_nodes, force, omega, mu_reference=grid.mu_ref,
         phase=[p for _, p in excited], speed=speed, top=top, bottom=bottom, window=window,
-        safety=safety, v_reg=v_reg, tool_field="tools")
+        safety=safety, v_reg=v_reg, v_rot=grid.v_rot, tool_field="tools")
     r = run_periodic(problem, tol=tol, min_periods=min_periods, max_periods=max_periods,
                      snapshots=snapshots, progress=progress, name="simulate",
                      windows="windows")
