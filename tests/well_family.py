@@ -94,3 +94,28 @@ def family(n: int = 22, seed: int = 11, min_hookload: float = 30e3) -> list[tupl
         if model.run(aotdrag.load_case(text)).base.hookload >= min_hookload:
             out.append((name, text))
     return out
+
+
+def rotating_family(n: int = 6, seed: int = 21, min_hookload: float = 30e3
+                    ) -> list[tuple[str, str]]:
+    """``n`` rotating-drilling wells ``[(name, yaml_text)]``: the generator of
+    :func:`family` (hole and pipe sizes, laterals, the tool 30-1,000 m above the bit,
+    forces, frequencies, WOB, ROP; the first two short, :data:`CHEAP`) with the operation
+    ``drill_rotating`` (rotate on bottom) at 40-160 rpm. Seeded; ``family()`` is unchanged
+    (its cached references are keyed by its texts). The same hookload filter as
+    :func:`family`, on the rotating case."""
+    import aotdrag
+    from aotdrag import model
+    rng = np.random.default_rng(seed)
+    out, k = [], 0
+    while len(out) < n:
+        name, text = _well(k, rng)
+        rpm = float(rng.uniform(40, 160))
+        k += 1
+        text = text.replace("operation: {mode: slide,",
+                            f"operation: {{mode: drill_rotating, rpm: {rpm:.0f},")
+        name = name.replace("family-", "rotating-") + f" {rpm:.0f} rpm"
+        text = text.replace("name: family-", "name: rotating-", 1)
+        if model.run(aotdrag.load_case(text)).base.hookload >= min_hookload:
+            out.append((name, text))
+    return out

@@ -18,8 +18,8 @@ returns the statistics of one more window (:class:`PeriodicResponse`):
   and of the per-node mean displacement is compared with the previous window: the regime
   is periodic when ``max |change| <= tol * max envelope`` (after at least
   ``min_periods``); ``max_periods`` caps the run (``converged`` False, a RuntimeWarning);
-* with a rotating pipe the window-mean total relative friction must also change by at
-  most ``tol`` of its value over :data:`ROTATING_WINDOWS` consecutive windows (floored at
+* with a rotating pipe the window-mean total relative friction and the window-mean
+  tension change of the top element must also change by at most ``tol`` of the former over :data:`ROTATING_WINDOWS` consecutive windows (floored at
   :data:`ROTATING_FRICTION_FLOOR` of the kinetic capacity): there the mean friction is a
   second-order residue of the oscillation (about ``V A / v_rot^2`` of its amplitude), and
   the envelope test alone stopped the case study at 120 rpm 17 % off the converged gain;
@@ -368,14 +368,17 @@ def run_periodic(problem: AxialProblem, *, tol=1e-3, min_periods=3, max_periods=
         if rotating:
             # the mean axial friction of a rotating pipe is a small second-order residue of
             # a large oscillation, which the envelope test does not bound: also test the
-            # window mean of the total relative friction (the hookload change, frozen f_n)
+            # window means of the total relative friction and of the top tension change
+            # (the hookload change, frozen f_n; they differ by the momentum change)
             fric = float(np.sum(st[5] * problem.nodes.m)) / (problem.dt * M)
+            top = float(problem.ke[0] * (mean[1] - mean[0]))
             if fric_prev is not None:
-                fric_changes.append(abs(fric - fric_prev) / max(abs(fric), fric_floor))
+                fric_changes.append(max(abs(fric - fric_prev[0]), abs(top - fric_prev[1]))
+                                    / max(abs(fric), fric_floor))
                 change = max(change, max(fric_changes[-ROTATING_WINDOWS:]))
                 if len(fric_changes) < ROTATING_WINDOWS:
                     change = max(change, 2 * tol)    # not tested over enough windows yet
-            fric_prev = fric
+            fric_prev = (fric, top)
         changes.append(change)
         if progress is not None:
             if fixed_periods is not None:
