@@ -12,7 +12,8 @@ own mesh. The reference and the models are the functions of ``bench_harmonic.py`
 References are cached per well in ``--cache`` (JSON, default out/harmonic-rotating.json,
 keyed by the case text): a second run only computes what is missing. With rotation the gain
 is small (the rotation already removes most of the axial drag), so the errors are printed
-both in % of the gain and in N.
+both in % of the gain and in N. The times: the models' model.run (one run, cold caches of
+the case) and the reference's compare_depth (all its runs), as cached.
 """
 
 from __future__ import annotations
@@ -88,14 +89,18 @@ def table(rows):
               f"{r['time_dynamic_s']:.0f} | " + " | ".join(cells) + " |")
     print()
     print("| model | wells | mean [%] | median abs [%] | max abs [%] | within 5 % "
-          "| max abs [N] | max abs / no-AOT hookload |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+          "| max abs [N] | max abs / no-AOT hookload | median time [ms] "
+          "| median dynamic / model time |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     h0 = np.array([r["hookload_static_N"] for r in rows.values()])
+    t_dyn = np.array([r["time_dynamic_s"] for r in rows.values()])
     for c in cols:
         e, d = np.array(pct[c]), np.array(absn[c])
+        t = np.array([r[f"time_{c}_s"] for r in rows.values()])
         print(f"| {c} | {e.size} | {e.mean():+.1f} | {np.median(np.abs(e)):.1f} | "
               f"{np.abs(e).max():.1f} | {int(np.sum(np.abs(e) <= 5))}/{e.size} | "
-              f"{np.abs(d).max():.1f} | {np.max(np.abs(d) / h0):.1e} |")
+              f"{np.abs(d).max():.1f} | {np.max(np.abs(d) / h0):.1e} | "
+              f"{1e3 * np.median(t):.0f} | {np.median(t_dyn / t):.0f} |")
 
 
 def main():

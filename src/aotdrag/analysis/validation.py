@@ -18,6 +18,11 @@ Three hookload gains are compared (gain = hookload with AOT minus without, N):
 * ``dynamic_coupled``: the mean-field fixed point: the dynamics re-run with the contact
   force of that T&D, and so on (2 iterations suffice on the case study).
 
+Rotating operations (``drill_rotating``, ``rotate_off_bottom``) are compared the same way:
+the dynamics rotate (the contact always slides, friction vector against the total slip) and
+the coupling replaces the axial coefficient only; the T&D keeps the static tangential one,
+so the torque of the dynamic rows is the static torque.
+
 See ``docs/dynamics-string.md`` for the case-study numbers and their explanation.
 """
 
@@ -249,7 +254,8 @@ def averaged_vs_dynamic(case, bit_depths=None, element_length=None, progress=Non
 
     Parameters
     ----------
-    case : :class:`aotdrag.case.Case` with an active AOT (non-rotating operation).
+    case : :class:`aotdrag.case.Case` with an active AOT (any operation; with rotation the
+        dynamics use the rotating kernel, see :func:`aotdrag.dynamics.simulate`).
     bit_depths : bit depths, m (default: the case's).
     element_length : dynamic grid element, m (default: see ``simulate``).
     progress : optional ``progress(k, total)`` called after each depth.

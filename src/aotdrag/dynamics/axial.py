@@ -110,28 +110,31 @@ def _rotating(Vs, bs, bd, bx, iv0, vr, stribeck):
     if c == 0.0 or bs == 0.0:
         return Vs
     lo, hi = 0.0, c
-    x = max(c - bs, c / (1.0 + bs / vr))      # g(x) <= c: a lower bound of the root
+    x = max(c - bs, c * (vr / (vr + bs)))     # g(x) <= c: a lower bound of the root
+    # Newton's next error is (g''/2g') step^2 <= 1.5 (beta/s^2) step^2 for a constant beta:
+    # below 3e-16 |V*| after a step <= 1e-8 |V*| when beta < v_rot; else converge the step
+    small = 1e-8 if (not stribeck and bs < vr) else 1e-14
     for _ in range(_ROT_ITER):
-        s = np.sqrt(x * x + vr * vr)
+        si = 1.0 / np.sqrt(x * x + vr * vr)
         if stribeck:
-            ex = np.exp(-s * iv0)
+            ex = np.exp(-iv0 / si)
             beta = bd + bx * ex
-            dbeta = -bx * iv0 * ex * x / s
+            dbeta = -bx * iv0 * ex * x * si
         else:
             beta = bd
             dbeta = 0.0
-        r = x + beta * x / s - c
+        r = x + beta * x * si - c
         if r > 0.0:
             hi = x
         elif r < 0.0:
             lo = x
         else:
             break
-        dg = 1.0 + dbeta * x / s + beta * vr * vr / (s * s * s)
+        dg = 1.0 + dbeta * x * si + beta * vr * vr * si * si * si
         xn = x - r / dg if dg > 0.0 else 0.5 * (lo + hi)
         if not (lo <= xn <= hi):
             xn = 0.5 * (lo + hi)
-        if abs(xn - x) <= 1e-14 * c:
+        if abs(xn - x) <= small * c:
             x = xn
             break
         x = xn
