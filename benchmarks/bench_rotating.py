@@ -1,14 +1,15 @@
 """AOT models against the coupled axial dynamics on rotating-drilling wells (issue 11).
 
 Run:  NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 PYTHONPATH=src .venv/bin/python \\
-          benchmarks/bench_rotating.py [--cache FILE] [--n N] [--seed S]
+          benchmarks/bench_rotating.py [--cache FILE] [--n N] [--seed S] [--case-study RPM]
 
 Every well of ``tests/well_family.py:rotating_family`` (the family's generator, rotate on
 bottom at 40-160 rpm): hookload gain of each AOT model (averaged = the paper's Eq. 5-11 with
 the period average of the friction vector; harmonic = frequency-domain U(x), one harmonic;
 harmonic_h3 = three harmonics) against the coupled rotating dynamics
 (``analysis.validation.compare_depth``, mean-field fixed point: the reference), at the case's
-own mesh. The reference and the models are the functions of ``bench_harmonic.py``.
+own mesh; ``--case-study RPM`` adds the paper's case study drilled rotating at RPM (its WOB
+and ROP; a few minutes: 5.5 km of 1 m elements). The reference and the models are the functions of ``bench_harmonic.py``.
 References are cached per well in ``--cache`` (JSON, default out/harmonic-rotating.json,
 keyed by the case text): a second run only computes what is missing. With rotation the gain
 is small (the rotation already removes most of the axial drag), so the errors are printed
@@ -37,7 +38,7 @@ ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT.parent / "tests"))
 import bench_harmonic
-from bench_harmonic import models, reference
+from bench_harmonic import CASE, models, reference
 from well_family import rotating_family
 
 #: the AOT models compared: column name -> (aot_model kind, options)
@@ -46,14 +47,21 @@ MODELS = {"averaged": ("averaged", {}),
           "harmonic_h3": ("harmonic", {"harmonics": 3})}
 
 
-def run_family(cache_path: Path, n=6, seed=21):
+def case_study(rpm: float) -> tuple[str, str]:
+    """The paper's case study drilled rotating on bottom at ``rpm`` (its WOB and ROP)."""
+    text = CASE.read_text().replace("  mode: slide\n",
+                                    f"  mode: drill_rotating\n  rpm: {rpm:g}\n", 1)
+    return f"case study {rpm:g} rpm", text
+
+
+def run_family(cache_path: Path, n=6, seed=21, case_rpm=()):
     """References cached per well (keyed by the case text); the models re-run every time."""
     bench_harmonic.MODELS = MODELS          # models() reads the module's table of models
     cache = json.loads(cache_path.read_text()) if cache_path.exists() else {}
     out = {}
-    for name, text in rotating_family(n, seed):
+    for name, text in [*rotating_family(n, seed), *(case_study(r) for r in case_rpm)]:
         key = hashlib.sha1(text.encode()).hexdigest()[:12]
-        case = aotdrag.load_case(text)
+        case = aotdrag.load_case(text, base_dir=CASE.parent)
         t0 = time.perf_counter()
         ref = cache.get(name, {})
         if ref.get("text_key") != key:
@@ -108,9 +116,10 @@ def main():
     ap.add_argument("--cache", default=str(ROOT.parent / "out" / "harmonic-rotating.json"))
     ap.add_argument("--seed", type=int, default=21)
     ap.add_argument("--n", type=int, default=6)
+    ap.add_argument("--case-study", type=float, nargs="*", default=[], metavar="RPM")
     args = ap.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f}")
-    table(run_family(Path(args.cache), args.n, args.seed))
+    table(run_family(Path(args.cache), args.n, args.seed, args.case_study))
 
 
 if __name__ == "__main__":

@@ -55,11 +55,12 @@ friction impulse): with ``beta(s) = dt mu(s) N_i / m_i`` the speed ``a = |V|`` s
 
     g(a) = a + beta(s(a)) a / s(a) = |V*|,     V = sgn(V*) a                   (rotating)
 
-``g`` is increasing (for mu_s = mu_d concave, with ``g(0) = 0``), so the root is unique
-in ``[0, |V*|]``; it is found by Newton from the lower bound ``max(|V*| - b_s,
-|V*| / (1 + b_s / v_rot))`` (Newton from below on a concave function approaches the root
-monotonically), safeguarded by bisection on the bracket (for Eq. 1 with mu_s != mu_d,
-where ``g`` need not be concave).  The impulse never reverses the slip and only removes
+``g(0) = 0`` and ``g(|V*|) >= |V*|``, so a root lies in ``[0, |V*|]``; it is unique
+because ``g`` increases (for mu_s = mu_d it is concave; with Eq. 1 it increases while
+``dt (mu_s - mu_d) N_i / (m_i V0) < 1``, about 1e-3 at the CFL step of a drill string).
+It is found by Newton from the lower bound ``max(|V*| - b_s, |V*| / (1 + b_s / v_rot))``
+(Newton from below on a concave function approaches the root monotonically: one or two
+steps), safeguarded by bisection on the bracket (Eq. 1, where ``g`` need not be concave).  The impulse never reverses the slip and only removes
 energy, so the CFL step stays the only limit.  A node with ``v_rot = 0`` falls back to
 the Coulomb projection.  The reference coefficient of a rotating string is the axial part
 of the static split, ``mu(s_0) V / s_0`` (:func:`aotdrag.tnd.operations.friction_split`).

@@ -19,7 +19,8 @@ returns the statistics of one more window (:class:`PeriodicResponse`):
   is periodic when ``max |change| <= tol * max envelope`` (after at least
   ``min_periods``); ``max_periods`` caps the run (``converged`` False, a RuntimeWarning);
 * with a rotating pipe the window-mean total relative friction and the window-mean
-  tension change of the top element must also change by at most ``tol`` of the former over :data:`ROTATING_WINDOWS` consecutive windows (floored at
+  tension change of the top element must also change by at most ``tol`` of the former
+  over :data:`ROTATING_WINDOWS` consecutive windows (floored at
   :data:`ROTATING_FRICTION_FLOOR` of the kinetic capacity): there the mean friction is a
   second-order residue of the oscillation (about ``V A / v_rot^2`` of its amplitude), and
   the envelope test alone stopped the case study at 120 rpm 17 % off the converged gain;
@@ -498,8 +499,7 @@ class AxialResult:
 
 def simulate_bar(h, ea, mass_per_length, f_n, mu_s, mu_d, v0, aot_node, force, omega,
                  rop=0.0, top="fixed", bottom="free", *, v_reg=None, v_rot=None, safety=0.9,
-                 dt=None,
-                 tol=1e-3, min_periods=3, max_periods=2000, threshold=DEFAULT_THRESHOLD,
+                 dt=None, tol=1e-3, min_periods=3, max_periods=2000, threshold=DEFAULT_THRESHOLD,
                  u_init=None, v_init=None, snapshots=0, keep_state=False,
                  fixed_periods=None, progress=None) -> AxialResult:
     """Axial FE time integration of a bar with an AOT to the periodic regime (Eq. 3).
