@@ -541,12 +541,16 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
     md_e = mesh.md_e
     vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
     env_e = np.interp(md_e, grid.md, res.envelope)
-    if res.harmonics > 1 and op.rotary_speed == 0:
+    if res.harmonics > 1:
         # several harmonics: the slip is no sinusoid, so Eq. 5 at its peak velocity is not
         # its mean; take the solver's own period mean of Eq. 1 along the synthesised slip,
         # per node over the node's lumped normal force, as the dynamics' coupling does
         change = np.interp(md_e, grid.md, _node_coefficient_change(grid, res.mean_friction))
         mu_ax, mu_t = np.where(fn > 0, mu_ax0 - change, mu_ax0), mu_t0
+        if op.rotary_speed > 0:        # the torque: the rotating average at that amplitude
+            mu_t = _averaged_with_rotation(op.axial_speed, vel_e,
+                                           op.rotary_speed * 0.5 * mesh.contact_od,
+                                           mesh.mu_s, mesh.mu_d, mesh.v0)[1]
     elif op.rotary_speed > 0:
         v_rot = op.rotary_speed * 0.5 * mesh.contact_od
         mu_ax, mu_t = _averaged_with_rotation(op.axial_speed, vel_e, v_rot, mesh.mu_s,
