@@ -70,7 +70,6 @@ from .harmonic_aft import harmonic_balance, mean_friction, samples, time_history
 from .harmonic_base import (
     ETA,
     HarmonicBar,
-    _apply_k,
     _banded,
     _lump,
     _newton,
@@ -78,6 +77,7 @@ from .harmonic_base import (
     _System,
     _with_continuation,
 )
+from .harmonic_kernels import df_eval
 from .periodic import straight_string
 
 __all__ = ["HarmonicBar", "HarmonicResult", "ToolHarmonic", "bar_from_elements",
@@ -224,29 +224,13 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
     if U0 is not None:
         deltas = deltas[-1:]          # warm start (e.g. the next mean-field iteration)
     mdiag = -omega * omega * bar.m
-    fixed = bar.free == 0
-
     state = {"delta2": deltas[0] ** 2}
 
-    def res_jac(x, alpha):
-        a, b = x[0::2], x[1::2]
-        r2 = a * a + b * b
-        kap, dk = _df_kappa(r2, omega, p, bar.rop, state["delta2"], gain)
-        Ka, Kb = _apply_k(bar, a), _apply_k(bar, b)
-        # F_e sin(wt) = Re(-i F_e e^(iwt)): complex force -i F_e
-        ra = Ka + mdiag * a - kap * b
-        rb = Kb + mdiag * b + kap * a
-        rb[node] += alpha * force
-        ra[fixed], rb[fixed] = a[fixed], b[fixed]
-        r = np.empty(2 * nn)
-        r[0::2], r[1::2] = ra, rb
-        blocks = np.zeros((nn, 2, 2))
-        blocks[:, 0, 0] = -dk * 2 * a * b
-        blocks[:, 0, 1] = -kap - dk * 2 * b * b
-        blocks[:, 1, 0] = kap + dk * 2 * a * a
-        blocks[:, 1, 1] = dk * 2 * a * b
-        diag = np.stack([mdiag, mdiag], axis=1)
-        return r, _System(bar, blocks, diag, 2), 2
+    def evaluate(x, alpha, want_jac):
+        r, work = df_eval(x, float(omega), p, float(bar.rop), state["delta2"], float(gain),
+                          KINK, bar.ke, bar.free, mdiag, int(node), float(alpha * force),
+                          bool(want_jac))
+        return r, (_System(None, B=2, work=work) if want_jac else None)
 
     x0 = np.zeros(2 * nn) if U0 is None else np.column_stack(
         [np.real(U0[:, 0]), np.imag(U0[:, 0])]).ravel()
@@ -257,7 +241,8 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
         d = deltas[0]
         for k in range(40):
             state["delta2"] = d * d
-            x, it, ok, nr = _newton(lambda z: res_jac(z, alpha), x, u_ref, tol, max_iter)
+            x, it, ok, nr = _newton(lambda z, j: evaluate(z, alpha, j), x, u_ref, tol,
+                                    max_iter)
             info.update(it=info.get("it", 0) + it, nr=nr)
             # down to delta_end, and (at rest) below 1e-6 of the solution's own amplitude
             u_top = float(np.max(np.hypot(x[0::2], x[1::2])))
@@ -267,7 +252,7 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
             d = max(d / 30.0, target)
         return x, ok
     x, steps = _with_continuation(solve_at, x0)
-    r, _, _ = res_jac(x, 1.0)
+    r, _ = evaluate(x, 1.0, False)
     U = (x[0::2] + 1j * x[1::2]).reshape(nn, 1)
     return _Solve(U, info["it"], steps == 0 or bool(np.linalg.norm(r) < 1e-6 * force),
                   float(np.linalg.norm(r)), steps)

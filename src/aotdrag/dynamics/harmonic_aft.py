@@ -14,7 +14,17 @@ import math
 import numpy as np
 
 from ..errors import InputError
-from .harmonic_base import ETA, HarmonicBar, _apply_k, _newton, _Solve, _System, _with_continuation
+from .harmonic_base import (
+    ETA,
+    R_TOL,
+    HarmonicBar,
+    _apply_k,
+    _newton,
+    _Solve,
+    _System,
+    _with_continuation,
+)
+from .harmonic_kernels import aft_band, aft_eval, dft_tables
 
 __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regularisation",
            "samples", "time_history"]
@@ -44,9 +54,10 @@ def _friction_law(w, p_s, p_d, inv_v0, eps):
     return P, dP
 
 
-def _aft(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray,
-         want_jac: bool):
-    """Friction harmonics F_k (k = 0..H; F_0 the mean) of f = -[P(V + u') - P_ref] and, if
+def _aft_reference(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray,
+                   want_jac: bool):
+    """numpy reference of :func:`_aft` (full inverse and forward FFTs on the (nodes x
+    samples) array; kept to pin the compiled kernel). Friction harmonics F_k (k = 0..H; F_0 the mean) of f = -[P(V + u') - P_ref] and, if
     asked, the harmonics G_m (m = 0..2H) of g = -dP/dw, per node. Also the velocity
     amplitude (max - min)/2 and displacement envelope per node."""
     nn, H = U.shape
@@ -66,6 +77,36 @@ def _aft(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray
     if want_jac:
         G = np.fft.rfft(-dP * bar.free[:, None], axis=1)[:, :2 * H + 1] / nt
     return F, G, w
+
+
+def _aft(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray,
+         want_jac: bool, tables=None):
+    """Friction harmonics F_k (k = 0..H) of f = -[P(V + u') - P_ref] per node and, if asked,
+    the harmonics G_m (m = 0..2H) of g = -dP/dw and E_k = dF_k/d eps (k = 0..H, E_0 = 0):
+    the compiled kernel :func:`~aotdrag.dynamics.harmonic_kernels.aft_eval`."""
+    H = U.shape[1]
+    ct, st = dft_tables(nt, 2 * H) if tables is None else tables
+    p_s = bar.p_d if bar.coulomb else bar.p_s
+    F, G, E = aft_eval(np.ascontiguousarray(U.real), np.ascontiguousarray(U.imag),
+                       float(omega), float(bar.rop), p_s, bar.p_d, 1.0 / bar.v0, bar.p_ref,
+                       bar.free, np.ascontiguousarray(eps, dtype=float), ct, st,
+                       not bar.coulomb, bool(want_jac))
+    return F, (G if want_jac else None), (E if want_jac else None)
+
+
+def _eps_and_slope(bar: HarmonicBar, U: np.ndarray, omega: float, eta: float):
+    """:func:`regularisation` and its derivative d eps_i / d(Re U_ik, Im U_ik) (nn, 2H):
+    eta omega^2 k^2 (Re, Im) U_ik / A_i where eps_i = eta A_i, else 0 (floor, rotation)."""
+    kk = np.arange(1, U.shape[1] + 1)
+    amp = omega * np.sqrt(np.sum((kk * np.abs(U)) ** 2, axis=1))
+    floor = 1e-9 * max(float(np.max(amp)), 1e-300)
+    eps = np.maximum(eta * amp, floor)
+    live = eta * amp > floor
+    if bar.rotating:
+        live &= ~(bar.v_rot > 0)
+        eps = np.where(bar.v_rot > 0, bar.v_rot, eps)
+    c = np.where(live, eta * omega * omega / np.where(live, amp, 1.0), 0.0)[:, None] * kk ** 2
+    return eps, np.concatenate([c * U.real, c * U.imag], axis=1)
 
 
 def regularisation(bar: HarmonicBar, U: np.ndarray, omega: float, eta: float = ETA):
@@ -107,10 +148,9 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
         raise InputError("harmonics must be >= 1", "harmonics")
     nn = bar.n_nodes
     B = 2 * H
-    nt = samples(H, eta)
     kk = np.arange(1, H + 1)
     mdiag = -(omega * kk[None, :]) ** 2 * bar.m[:, None]            # (nn, H)
-    diag = np.concatenate([mdiag, mdiag], axis=1)
+    diag = np.ascontiguousarray(np.concatenate([mdiag, mdiag], axis=1))
     fixed = bar.free == 0
     if U0 is None:
         raise InputError("harmonic_balance needs a start (U0), e.g. the describing function",
@@ -118,50 +158,44 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
     Ustart = np.zeros((nn, H), complex)
     Ustart[:, :min(H, U0.shape[1])] = U0[:, :H]
     u_ref = max(float(np.max(np.abs(Ustart))), 1e-12)
-    # Jacobian index tables: d F_k / d alpha_l = i l w (G_{k-l} - G_{k+l}),
-    # d F_k / d beta_l = -l w (G_{k-l} + G_{k+l})
-    K_, L_ = np.meshgrid(kk, kk, indexing="ij")
-    dkl, skl = K_ - L_, K_ + L_
+    r_tol = R_TOL * abs(float(force))
 
     def unpack(x):
         X = x.reshape(nn, B)
         return X[:, :H] + 1j * X[:, H:]
 
-    def eps_of(U):
-        return regularisation(bar, U, omega, eta)
+    nt = samples(H, eta)
+    tables = dft_tables(nt, 2 * H)
 
-    def res_jac(x, alpha):
+    def evaluate(x, alpha, want_jac):
         U = unpack(x)
-        # eps from the iterate itself (held constant in the Jacobian: quasi-Newton)
-        F, G, _ = _aft(bar, U, omega, nt, eps_of(U), True)
+        # eps from the iterate itself; its slope enters the Jacobian (exact Newton)
+        eps, deps = _eps_and_slope(bar, U, omega, eta)
+        F, G, E = _aft(bar, U, omega, nt, eps, want_jac, tables)
         R = _apply_k(bar, U) + mdiag * U - F[:, 1:]
         R[node, 0] += -1j * (-alpha * force)            # F_e sin = Re(-i F_e e^{iwt})
         R[fixed] = U[fixed]
         r = np.concatenate([R.real, R.imag], axis=1).ravel()
-        Gm = np.where(dkl[None] >= 0, G[:, np.abs(dkl)], np.conj(G[:, np.abs(dkl)]))
-        Gp = G[:, skl]
-        lw = omega * L_[None]
-        dFa = 1j * lw * (Gm - Gp)
-        dFb = -lw * (Gm + Gp)
-        blocks = np.empty((nn, B, B))
-        blocks[:, :H, :H] = -dFa.real
-        blocks[:, :H, H:] = -dFb.real
-        blocks[:, H:, :H] = -dFa.imag
-        blocks[:, H:, H:] = -dFb.imag
-        return r, _System(bar, blocks, diag, B), B
+        if not want_jac:
+            return r, None
+        return r, _System(None, B=B, work=aft_band(bar.ke, bar.free, diag, G, E, deps,
+                                                     float(omega)))
 
     x0 = np.concatenate([Ustart.real, Ustart.imag], axis=1).ravel()
     info = {"it": 0}
 
+
     def solve_at(alpha, xs):
-        x, it, ok, _ = _newton(lambda z: res_jac(z, alpha), xs, u_ref, tol, max_iter)
+        x, it, ok, _ = _newton(lambda z, j: evaluate(z, alpha, j), xs, u_ref, tol, max_iter,
+                               r_tol * max(alpha, 1e-3))
         info["it"] += it
+        info["ok"] = ok
         return x, ok
     x, steps = _with_continuation(solve_at, x0)
-    r, _, _ = res_jac(x, 1.0)
-    return _Solve(unpack(x), info["it"], bool(np.isfinite(r).all()), float(np.linalg.norm(r)),
+    r, _ = evaluate(x, 1.0, False)
+    nr = float(np.linalg.norm(r))
+    return _Solve(unpack(x), info["it"], bool(np.isfinite(r).all()) and nr <= r_tol, nr,
                   steps)
-
 
 
 def time_history(U, omega, nt):

@@ -7,11 +7,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_banded
-from scipy.linalg.lapack import dgbsv
+
+from .harmonic_kernels import gbsv
 
 #: Relative sharpness of the regularised sign in the AFT evaluation (eps = ETA * A_i).
 ETA = 0.1
+#: Residual tolerance of a converged solve, relative to the tool force: ||r||_2 (N, all
+#: nodes and harmonics) <= R_TOL F_e.
+R_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -87,19 +90,29 @@ def _banded(bar: HarmonicBar, blocks: np.ndarray, diag_k: np.ndarray, B: int):
 
 
 class _System:
-    """Newton matrix in LAPACK band storage (l = u = B), solved by ``dgbsv`` directly
-    (``scipy.linalg.solve_banded`` costs 3x more on these sizes)."""
+    """Newton matrix in LAPACK band storage (l = u = B, with the B fill-in rows), solved by
+    the compiled ``dgbsv`` of :func:`~aotdrag.dynamics.harmonic_kernels.gbsv` (LAPACK's own
+    costs 4x more at these bandwidths, ``scipy.linalg.solve_banded`` 3x more again).
+    ``work`` is the Fortran-ordered (3B+1, N) array of :mod:`.harmonic_kernels`; the older
+    path builds it from the (2B+1, N) ``_banded`` layout."""
 
-    def __init__(self, bar: HarmonicBar, blocks: np.ndarray, diag_k: np.ndarray, B: int):
-        self.ab, self.B = _banded(bar, blocks, diag_k, B), B
+    def __init__(self, bar: HarmonicBar | None, blocks=None, diag_k=None, B: int = 1,
+                 work=None):
+        if work is None:
+            ab = _banded(bar, blocks, diag_k, B)
+            work = np.empty((3 * B + 1, ab.shape[1]), order="F")
+            work[B:] = ab
+        self.work, self.B = work, B
+
+    @property
+    def ab(self):
+        return self.work[self.B:]
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         B = self.B
-        work = np.empty((3 * B + 1, self.ab.shape[1]), order="F")
-        work[B:] = self.ab                       # LAPACK needs B extra rows for the fill-in
-        _, _, x, info = dgbsv(B, B, work, rhs, overwrite_ab=True)
+        x, info = gbsv(self.work, B, B, np.ascontiguousarray(rhs, dtype=float))  # LU in place
         if info != 0:
-            return solve_banded((B, B), self.ab, rhs, check_finite=False)
+            raise np.linalg.LinAlgError(f"singular Newton matrix (dgbsv info {info})")
         return x
 
 
@@ -121,27 +134,41 @@ class _Solve:
     continuation_steps: int
 
 
-def _newton(residual_jac, x0, scale, tol, max_iter):
-    """Damped Newton: residual_jac(x) -> (r, ab, B); backtracking on ||r||."""
+def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
+    """Damped Newton with backtracking on ||r||: ``evaluate(x, want_jac) -> (r, J)`` (J a
+    :class:`_System`, or None when not asked for).
+
+    Converged when the full step is below ``tol * scale`` *and* the residual norm below
+    ``r_tol`` (N): a small step alone is not enough, since a stiff friction Jacobian (a
+    sharp regularised sign at a vanishing amplitude) makes steps small far from a solution.
+    The Jacobian is only built at accepted points (backtracking trials need the residual).
+    Returns (x, iterations, converged, ||r||).
+    """
     x = x0.copy()
-    r, ab, _ = residual_jac(x)
+    r, J = evaluate(x, True)
     nr = float(np.linalg.norm(r))
+    full = True
     for it in range(1, max_iter + 1):
         try:
-            dx = ab.solve(-r)
+            dx = J.solve(-r)
         except (np.linalg.LinAlgError, ValueError):
+            return x, it, False, nr
+        if not np.all(np.isfinite(dx)):
             return x, it, False, nr
         step = 1.0
         while True:
             xt = x + step * dx
-            rt, abt, _ = residual_jac(xt)
+            # the Jacobian with the trial only where a full step is likely to be taken
+            rt, Jt = evaluate(xt, full and step == 1.0)
             nt = float(np.linalg.norm(rt))
             if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
                 break
             step *= 0.5
-        x, r, ab, nr = xt, rt, abt, nt
-        if np.max(np.abs(dx)) <= tol * scale:
+        x, r, nr = xt, rt, nt
+        full = step == 1.0
+        if np.max(np.abs(dx)) <= tol * scale and nr <= r_tol:
             return x, it, True, nr
+        J = Jt if Jt is not None else evaluate(x, True)[1]
     return x, max_iter, False, nr
 
 

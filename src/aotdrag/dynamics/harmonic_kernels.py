@@ -1,0 +1,367 @@
+"""Compiled kernels of the frequency-domain solvers (:mod:`aotdrag.dynamics.harmonic_aft`,
+:mod:`aotdrag.dynamics.harmonic`): the per-node alternating frequency-time (AFT) evaluation
+of the regularised Eq. 1 friction and the assembly of the banded Newton matrix.
+
+The AFT kernel does per node what the numpy reference (``harmonic_aft._aft_reference``:
+irfft, law, rfft) does on the whole (nodes x samples) array, without the full transforms:
+the H velocity harmonics are synthesised on the N_t samples from cos/sin tables and only
+the harmonics the solver needs are projected back (a direct DFT): k = 0..H of the friction
+force, m = 0..2H of its slope dP/dw (Toeplitz-Hankel Jacobian) and k = 1..H of its
+derivative in the regularisation width eps (the exact Jacobian of eps = eta A(U)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["aft_band", "aft_eval", "df_eval", "dft_tables", "gbsv"]
+
+
+def dft_tables(nt: int, kmax: int):
+    """cos(k theta_j), sin(k theta_j) for k = 0..kmax on the grids theta_j = 2 pi j / n of
+    n = nt, nt/2, ... down to 16 samples: (levels, kmax+1, nt) each, level l holding the
+    n = nt / 2^l grid in its first n columns (a row per harmonic, contiguous, so that the
+    compiled loops vectorise)."""
+    levels = max(1, int(np.log2(nt // 16)) + 1) if nt >= 16 else 1
+    ct = np.zeros((levels, kmax + 1, nt))
+    st = np.zeros((levels, kmax + 1, nt))
+    for lev in range(levels):
+        n = nt >> lev
+        arg = np.outer(np.arange(kmax + 1), 2.0 * np.pi * np.arange(n) / n)
+        ct[lev, :, :n] = np.cos(arg)
+        st[lev, :, :n] = np.sin(arg)
+    return ct, st
+
+
+#: Exponent of the aliasing bound of a reduced grid: exp(-ALIAS) = 4e-18.
+ALIAS = 40.0
+
+
+@njit(cache=True, error_model="numpy")
+def _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs):
+    """Samples per period needed at node i: with slip V + sum Re(Z_k e^(ik theta)) and
+    sum |Z_k| e^(k y) < |V| the slip stays off the imaginary axis (where sign, |w| and the
+    regularised root are singular) for |Im theta| < y, so a harmonic's coefficients fall
+    as exp(-k y) and an n-sample grid aliases them by ~exp(-(n - 2H) y / 2). The smallest
+    power-of-two subset of the nt grid with (n - 2H) y / 2 >= ALIAS at y = the strip;
+    nt where the slip can reverse."""
+    H = a.shape[1]
+    if v_abs <= 0.0:
+        return nt
+    for k in range(H):
+        zabs[k] = omega * (k + 1) * np.sqrt(a[i, k] * a[i, k] + b[i, k] * b[i, k])
+    n = nt_min
+    while n < nt:
+        y = 2.0 * ALIAS / (n - 2 * H)
+        if y < 30.0:
+            g = 0.0
+            for k in range(H):
+                g += zabs[k] * np.exp((k + 1) * y)
+            if g < 0.999 * v_abs:
+                return n
+        n *= 2
+    return nt
+
+
+@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, stribeck,
+             want_jac):
+    """Friction harmonics of f = -[P(V + u') - P_ref] per node (Eq. 2, Eq. 1 regularised).
+
+    Parameters
+    ----------
+    a, b : (nn, H) real and imaginary parts of the displacement harmonics U_k (m).
+    omega : rad/s.  rop : slip V (m/s).  p_s, p_d, inv_v0, p_ref, free, eps : per node
+        (N, N, s/m, N, 1/0, m/s).  ct, st : :func:`dft_tables` with kmax >= 2H.
+    stribeck : use Eq. 1's exponential (mu_s != mu_d).  want_jac : also G and E.
+
+    Returns
+    -------
+    F : (nn, H+1) complex, F_k (F_0 the mean, F_k = 2/N_t sum f e^(-ik theta)).
+    G : (nn, 2H+1) complex harmonics (1/N_t sum) of g = -dP/dw (zeros unless want_jac).
+    E : (nn, H+1) complex, d F_k / d eps (zeros unless want_jac).
+    """
+    nn, H = a.shape
+    nt = ct.shape[2]
+    F = np.zeros((nn, H + 1), np.complex128)
+    G = np.zeros((nn, 2 * H + 1 if want_jac else 1), np.complex128)
+    E = np.zeros((nn, H + 1 if want_jac else 1), np.complex128)
+    w = np.empty(nt)
+    f = np.empty(nt)
+    g = np.empty(nt)
+    e = np.empty(nt)
+    zabs = np.empty(H)
+    v_abs = abs(rop)
+    nt_min = 16
+    while nt_min < 4 * H + 2 and nt_min < nt:
+        nt_min *= 2
+    nt_min = max(nt_min, nt >> (ct.shape[0] - 1))
+    for i in range(nn):
+        if free[i] == 0.0:
+            continue                   # held node: no relative friction
+        # samples: a node whose slip cannot reverse has a law analytic in a strip of
+        # complex time; a subset of the grid then gives the harmonics to rounding
+        n_s = _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs)
+        lev = 0
+        while (nt >> lev) > n_s:
+            lev += 1
+        inv = 1.0 / n_s
+        for jj in range(n_s):
+            w[jj] = rop
+        for k in range(H):
+            wk = omega * (k + 1)
+            ca = -wk * a[i, k]
+            cb = -wk * b[i, k]
+            cr = ct[lev, k + 1]
+            sn = st[lev, k + 1]
+            for j in range(n_s):       # Re(i wk U e^(ik theta))
+                w[j] += ca * sn[j] + cb * cr[j]
+        ep = eps[i]
+        ep2 = ep * ep
+        pd = p_d[i]
+        dps = p_s[i] - pd
+        iv = inv_v0[i]
+        pr = p_ref[i]
+        if stribeck:
+            for j in range(n_s):
+                wj = w[j]
+                ir = 1.0 / np.sqrt(wj * wj + ep2)
+                aw = abs(wj)
+                ex = np.exp(-aw * iv)
+                pk = pd + dps * ex
+                f[j] = pr - pk * wj * ir
+                if want_jac:
+                    ir3 = ir * ir * ir
+                    g[j] = -(pk * ep2 * ir3 - dps * iv * ex * aw * ir)
+                    e[j] = pk * wj * ep * ir3
+        elif want_jac:
+            for j in range(n_s):
+                wj = w[j]
+                ir = 1.0 / np.sqrt(wj * wj + ep2)
+                ir3 = ir * ir * ir
+                f[j] = pr - pd * wj * ir
+                g[j] = -pd * ep2 * ir3
+                e[j] = pd * wj * ep * ir3
+        else:
+            for j in range(n_s):
+                wj = w[j]
+                f[j] = pr - pd * wj / np.sqrt(wj * wj + ep2)
+        s0 = 0.0
+        for j in range(n_s):
+            s0 += f[j]
+        F[i, 0] = s0 * inv
+        for k in range(1, H + 1):
+            sr = 0.0
+            si = 0.0
+            cr = ct[lev, k]
+            sn = st[lev, k]
+            for jj in range(n_s):
+                sr += f[jj] * cr[jj]
+                si += f[jj] * sn[jj]
+            F[i, k] = complex(2.0 * inv * sr, -2.0 * inv * si)
+        if want_jac:
+            for m in range(2 * H + 1):
+                sr = 0.0
+                si = 0.0
+                cr = ct[lev, m]
+                sn = st[lev, m]
+                for jj in range(n_s):
+                    sr += g[jj] * cr[jj]
+                    si += g[jj] * sn[jj]
+                G[i, m] = complex(inv * sr, -inv * si)
+            for k in range(1, H + 1):
+                sr = 0.0
+                si = 0.0
+                cr = ct[lev, k]
+                sn = st[lev, k]
+                for jj in range(n_s):
+                    sr += e[jj] * cr[jj]
+                    si += e[jj] * sn[jj]
+                E[i, k] = complex(2.0 * inv * sr, -2.0 * inv * si)
+    return F, G, E
+
+
+@njit(cache=True, error_model="numpy")
+def _band_frame(ke, free, mdiag, B):
+    """LAPACK ``dgbsv`` storage (kl = ku = B, 3B+1 rows incl. the fill-in) of K (x) I_B with
+    the per-node diagonal ``mdiag`` (nn, B): returns (work, kdiag). Held nodes: identity."""
+    nn = free.shape[0]
+    N = nn * B
+    work = np.zeros((N, 3 * B + 1)).T           # Fortran order, as LAPACK wants it
+    kdiag = np.zeros(nn)
+    for e in range(nn - 1):
+        kdiag[e] += ke[e]
+        kdiag[e + 1] += ke[e]
+    d = 2 * B
+    for i in range(nn):
+        for p in range(B):
+            col = i * B + p
+            if free[i] == 0.0:
+                work[d, col] = 1.0
+            else:
+                work[d, col] = kdiag[i] + mdiag[i, p]
+    for e in range(nn - 1):
+        up = -ke[e] * free[e] * free[e + 1]
+        for p in range(B):
+            # row (e, p), col (e+1, p) and row (e+1, p), col (e, p)
+            work[d - B, (e + 1) * B + p] = up
+            work[d + B, e * B + p] = up
+    return work
+
+
+@njit(cache=True, error_model="numpy")
+def aft_band(ke, free, mdiag, G, E, deps, omega):
+    """Newton matrix of the AFT harmonic balance in ``dgbsv`` storage (kl = ku = 2H).
+
+    Per free node the friction block is -dF/dx with x = (Re U_1..U_H, Im U_1..U_H):
+    d F_k / d Re U_l = i l omega (G_(k-l) - G_(k+l)), d F_k / d Im U_l = -l omega
+    (G_(k-l) + G_(k+l)) (G_(-m) = conj G_m), plus the rank-one term (dF_k/d eps)(d eps/dx)
+    of the amplitude-dependent regularisation (``deps`` (nn, 2H), zero where eps is fixed).
+    """
+    nn = free.shape[0]
+    H = (G.shape[1] - 1) // 2
+    B = 2 * H
+    work = _band_frame(ke, free, mdiag, B)
+    d = 2 * B
+    for i in range(nn):
+        if free[i] == 0.0:
+            continue
+        base = i * B
+        for k in range(1, H + 1):
+            for l in range(1, H + 1):
+                m = k - l
+                gm = G[i, m] if m >= 0 else np.conj(G[i, -m])
+                gp = G[i, k + l]
+                lw = l * omega
+                dfa = 1j * lw * (gm - gp)
+                dfb = -lw * (gm + gp)
+                ra = k - 1
+                ri = H + k - 1
+                ca = l - 1
+                cb = H + l - 1
+                ek = E[i, k]
+                work[d + ra - ca, base + ca] += -dfa.real - ek.real * deps[i, ca]
+                work[d + ra - cb, base + cb] += -dfb.real - ek.real * deps[i, cb]
+                work[d + ri - ca, base + ca] += -dfa.imag - ek.imag * deps[i, ca]
+                work[d + ri - cb, base + cb] += -dfb.imag - ek.imag * deps[i, cb]
+    return work
+
+
+@njit(cache=True, error_model="numpy")
+def _df_kappa(r2, omega, p, rop, delta2, gain, kink):
+    """Scalar version of :func:`aotdrag.dynamics.harmonic._df_kappa`."""
+    x = omega * omega * (r2 + delta2)
+    q = x - rop * rop
+    e = kink * rop * rop
+    root = np.sqrt(q * q + e * e)
+    sp = 0.5 * (q + root)
+    dsp = 0.5 * (1.0 + q / (root if root > 0 else 1.0))
+    c = gain * p * omega
+    ssp = np.sqrt(sp)
+    kappa = c * ssp / x
+    first = 0.5 * dsp / ssp / x if ssp > 0 else 0.0
+    return kappa, c * (first - ssp / (x * x)) * omega * omega
+
+
+@njit(cache=True, error_model="numpy")
+def df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, want_jac):
+    """Residual (and, if asked, the ``dgbsv`` Newton matrix, kl = ku = 2) of the describing
+    function, unknowns (Re U_i, Im U_i) node-major: (K - omega^2 M) U + i kappa(|U|) U
+    + i F at the tool (:func:`aotdrag.dynamics.harmonic.describing_function`)."""
+    nn = free.shape[0]
+    r = np.empty(2 * nn)
+    md2 = np.empty((nn, 2))
+    for i in range(nn):
+        md2[i, 0] = mdiag[i]
+        md2[i, 1] = mdiag[i]
+    work = _band_frame(ke, free, md2, 2) if want_jac else np.zeros((1, 1)).T
+    for i in range(nn):
+        a = x[2 * i]
+        b = x[2 * i + 1]
+        if free[i] == 0.0:
+            r[2 * i] = a
+            r[2 * i + 1] = b
+            continue
+        ka = mdiag[i] * a
+        kb = mdiag[i] * b
+        if i > 0:
+            ka += ke[i - 1] * (a - x[2 * i - 2])
+            kb += ke[i - 1] * (b - x[2 * i - 1])
+        if i < nn - 1:
+            ka += ke[i] * (a - x[2 * i + 2])
+            kb += ke[i] * (b - x[2 * i + 3])
+        kap, dk = _df_kappa(a * a + b * b, omega, p[i], rop, delta2, gain, kink)
+        r[2 * i] = ka - kap * b
+        r[2 * i + 1] = kb + kap * a + (force if i == node else 0.0)
+        if want_jac:
+            c0 = 2 * i
+            # block rows (Re, Im) x cols (Re, Im) at ab[4 + row - col, col]
+            work[4, c0] += -dk * 2 * a * b
+            work[3, c0 + 1] += -kap - dk * 2 * b * b
+            work[5, c0] += kap + dk * 2 * a * a
+            work[4, c0 + 1] += dk * 2 * a * b
+    return r, work
+
+
+@njit(cache=True, error_model="numpy")
+def gbsv(work, kl, ku, rhs):
+    """Solve the banded system in ``dgbsv`` storage (``work`` (2kl+ku+1, N), Fortran order,
+    A[i, j] at work[kl + ku + i - j, j]; overwritten by its LU factors) for ``rhs``.
+
+    LAPACK's dgbtf2/dgbtrs algorithm (partial pivoting by rows, the same pivot choice) in
+    plain loops: at these bandwidths (2..10) LAPACK's per-column BLAS calls cost more than
+    the arithmetic. Returns (x, info), info = j+1 if the pivot of column j is zero."""
+    n = work.shape[1]
+    kv = kl + ku
+    ipiv = np.empty(n, np.int64)
+    info = 0
+    ju = 0
+    for j in range(n):
+        km = min(kl, n - 1 - j)
+        jp = 0
+        big = abs(work[kv, j])
+        for p in range(1, km + 1):
+            v = abs(work[kv + p, j])
+            if v > big:
+                big = v
+                jp = p
+        ipiv[j] = j + jp
+        if work[kv + jp, j] == 0.0:
+            if info == 0:
+                info = j + 1
+            continue
+        ju = max(ju, min(j + ku + jp, n - 1))
+        if jp != 0:
+            for c in range(j, ju + 1):
+                t = work[kv + j - c, c]
+                work[kv + j - c, c] = work[kv + j + jp - c, c]
+                work[kv + j + jp - c, c] = t
+        if km > 0:
+            rp = 1.0 / work[kv, j]
+            for p in range(1, km + 1):
+                work[kv + p, j] *= rp
+            for c in range(j + 1, ju + 1):
+                ajc = work[kv + j - c, c]
+                if ajc != 0.0:
+                    for p in range(1, km + 1):
+                        work[kv + j + p - c, c] -= work[kv + p, j] * ajc
+    x = rhs.copy()
+    if info != 0:
+        return x, info
+    for j in range(n - 1):
+        km = min(kl, n - 1 - j)
+        piv = ipiv[j]
+        if piv != j:
+            t = x[piv]
+            x[piv] = x[j]
+            x[j] = t
+        xj = x[j]
+        for p in range(1, km + 1):
+            x[j + p] -= work[kv + p, j] * xj
+    for j in range(n - 1, -1, -1):
+        xj = x[j] / work[kv, j]
+        x[j] = xj
+        for i in range(max(0, j - kv), j):
+            x[i] -= work[kv + i - j, j] * xj
+    return x, info
