@@ -69,15 +69,13 @@ from .envelope import DEFAULT_THRESHOLD, influence_extent
 from .harmonic_aft import harmonic_balance, mean_friction, samples, time_history
 from .harmonic_base import (
     ETA,
+    R_TOL,
     HarmonicBar,
-    _banded,
     _lump,
-    _newton,
     _Solve,
-    _System,
     _with_continuation,
 )
-from .harmonic_kernels import df_eval
+from .harmonic_kernels import df_eval, df_newton
 from .periodic import straight_string
 
 __all__ = ["HarmonicBar", "HarmonicResult", "ToolHarmonic", "bar_from_elements",
@@ -86,6 +84,9 @@ __all__ = ["HarmonicBar", "HarmonicResult", "ToolHarmonic", "bar_from_elements",
 
 #: Softening of the no-reversal kink A = V of the describing function, relative to V^2.
 KINK = 0.3
+#: Step tolerance (relative to the amplitude scale) of the intermediate levels of the
+#: describing function's continuation in the |U| regularisation (they only make a start).
+LEVEL_TOL = 1e-3
 #: First-harmonic gain of Coulomb friction for a harmonic slip (harmonic balance).
 DF_GAIN = 4.0 / math.pi
 
@@ -224,13 +225,19 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
     if U0 is not None:
         deltas = deltas[-1:]          # warm start (e.g. the next mean-field iteration)
     mdiag = -omega * omega * bar.m
+    r_tol = R_TOL * abs(float(force))
     state = {"delta2": deltas[0] ** 2}
 
-    def evaluate(x, alpha, want_jac):
-        r, work = df_eval(x, float(omega), p, float(bar.rop), state["delta2"], float(gain),
-                          KINK, bar.ke, bar.free, mdiag, int(node), float(alpha * force),
-                          bool(want_jac))
-        return r, (_System(None, B=2, work=work) if want_jac else None)
+    def evaluate(x, alpha):
+        return df_eval(x, float(omega), p, float(bar.rop), state["delta2"], float(gain), KINK,
+                       bar.ke, bar.free, mdiag, int(node), float(alpha * force), False)[0]
+
+    def newton(x, alpha, step_tol, res_tol):
+        # the damped Newton of harmonic_base._newton, compiled whole
+        return df_newton(np.ascontiguousarray(x, dtype=float), float(omega), p,
+                         float(bar.rop), state["delta2"], float(gain), KINK, bar.ke,
+                         bar.free, mdiag, int(node), float(alpha * force), float(u_ref),
+                         float(step_tol), int(max_iter), float(res_tol))
 
     x0 = np.zeros(2 * nn) if U0 is None else np.column_stack(
         [np.real(U0[:, 0]), np.imag(U0[:, 0])]).ravel()
@@ -241,18 +248,24 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
         d = deltas[0]
         for k in range(40):
             state["delta2"] = d * d
-            x, it, ok, nr = _newton(lambda z, j: evaluate(z, alpha, j), x, u_ref, tol,
-                                    max_iter)
+            # intermediate levels only make a start: a loose step tolerance; the last
+            # level to ``tol`` and to a residual below R_TOL F_e
+            last = bar.rop > 0 and (d <= delta_end * (1 + 1e-9) or len(deltas) == 1)
+            x, it, ok, nr = newton(x, alpha, tol if last or bar.rop <= 0 else LEVEL_TOL,
+                                   r_tol * alpha if last else np.inf)
             info.update(it=info.get("it", 0) + it, nr=nr)
             # down to delta_end, and (at rest) below 1e-6 of the solution's own amplitude
             u_top = float(np.max(np.hypot(x[0::2], x[1::2])))
             target = delta_end if bar.rop > 0 else min(delta_end, 1e-6 * u_top)
             if d <= target * (1 + 1e-9) or (k == 0 and len(deltas) == 1 and bar.rop > 0):
+                if not last:        # at rest the last level is known only now
+                    x, it, ok, nr = newton(x, alpha, tol, r_tol * alpha)
+                    info.update(it=info["it"] + it, nr=nr)
                 break
             d = max(d / 30.0, target)
         return x, ok
     x, steps = _with_continuation(solve_at, x0)
-    r, _ = evaluate(x, 1.0, False)
+    r = evaluate(x, 1.0)
     U = (x[0::2] + 1j * x[1::2]).reshape(nn, 1)
     return _Solve(U, info["it"], steps == 0 or bool(np.linalg.norm(r) < 1e-6 * force),
                   float(np.linalg.norm(r)), steps)
@@ -337,7 +350,13 @@ def _mean_static(bar: HarmonicBar, f0: np.ndarray) -> np.ndarray:
     nn = bar.n_nodes
     if np.all(bar.free == 1):
         return np.zeros(nn)            # a bar free at both ends has no static mean state
-    ab = _banded(bar, np.zeros((nn, 1, 1)), np.zeros((nn, 1)), 1)
+    ab = np.zeros((3, nn))                    # K in banded form, held nodes identity
+    ab[1, :-1] += bar.ke
+    ab[1, 1:] += bar.ke
+    ab[1] = np.where(bar.free == 0, 1.0, ab[1])
+    up = -bar.ke * bar.free[:-1] * bar.free[1:]
+    ab[0, 1:] = up
+    ab[2, :-1] = up
     rhs = np.where(bar.free == 0, 0.0, f0)
     return solve_banded((1, 1), ab, rhs, check_finite=False)
 

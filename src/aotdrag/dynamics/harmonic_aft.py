@@ -34,6 +34,13 @@ __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regulari
 # H harmonics, alternating frequency-time friction
 # --------------------------------------------------------------------------------------
 
+#: Put the slope of eps = eta A(U) into the Newton matrix (exact Newton). Off: eps is held
+#: in the Jacobian (quasi-Newton), which converges where the exact one stalls on a bar at
+#: rest (the regularised law is then homogeneous of degree 0 in U) and costs no more
+#: iterations on sliding strings (43-47 either way on the case study).
+EXACT_JACOBIAN = False
+
+
 def samples(H: int, eta: float) -> int:
     need = max(8 * H + 8, math.ceil(4 * math.pi / eta))
     return 1 << math.ceil(math.log2(need))
@@ -80,7 +87,7 @@ def _aft_reference(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: 
 
 
 def _aft(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray,
-         want_jac: bool, tables=None):
+         want_jac: bool, tables=None, want_slope=True):
     """Friction harmonics F_k (k = 0..H) of f = -[P(V + u') - P_ref] per node and, if asked,
     the harmonics G_m (m = 0..2H) of g = -dP/dw and E_k = dF_k/d eps (k = 0..H, E_0 = 0):
     the compiled kernel :func:`~aotdrag.dynamics.harmonic_kernels.aft_eval`."""
@@ -90,7 +97,7 @@ def _aft(bar: HarmonicBar, U: np.ndarray, omega: float, nt: int, eps: np.ndarray
     F, G, E = aft_eval(np.ascontiguousarray(U.real), np.ascontiguousarray(U.imag),
                        float(omega), float(bar.rop), p_s, bar.p_d, 1.0 / bar.v0, bar.p_ref,
                        bar.free, np.ascontiguousarray(eps, dtype=float), ct, st,
-                       not bar.coulomb, bool(want_jac))
+                       not bar.coulomb, bool(want_jac), bool(want_jac and want_slope))
     return F, (G if want_jac else None), (E if want_jac else None)
 
 
@@ -171,7 +178,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
         U = unpack(x)
         # eps from the iterate itself; its slope enters the Jacobian (exact Newton)
         eps, deps = _eps_and_slope(bar, U, omega, eta)
-        F, G, E = _aft(bar, U, omega, nt, eps, want_jac, tables)
+        F, G, E = _aft(bar, U, omega, nt, eps, want_jac, tables, EXACT_JACOBIAN)
         R = _apply_k(bar, U) + mdiag * U - F[:, 1:]
         R[node, 0] += -1j * (-alpha * force)            # F_e sin = Re(-i F_e e^{iwt})
         R[fixed] = U[fixed]

@@ -5,6 +5,7 @@ damped Newton and continuation in the force."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -38,7 +39,7 @@ class HarmonicBar:
     s: np.ndarray
     v_rot: np.ndarray | None = None
 
-    @property
+    @cached_property
     def rotating(self) -> bool:
         """The pipe rotates (surface speed v_rot > 0 somewhere)."""
         return self.v_rot is not None and bool(np.any(self.v_rot > 0))
@@ -47,7 +48,7 @@ class HarmonicBar:
     def n_nodes(self) -> int:
         return self.m.shape[0]
 
-    @property
+    @cached_property
     def coulomb(self) -> bool:
         """mu_s = mu_d everywhere (the describing function has a closed form)."""
         return bool(np.allclose(self.p_s, self.p_d, rtol=1e-12, atol=0.0))

@@ -66,7 +66,7 @@ def _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs):
 
 @njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
 def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, stribeck,
-             want_jac):
+             want_jac, want_slope):
     """Friction harmonics of f = -[P(V + u') - P_ref] per node (Eq. 2, Eq. 1 regularised).
 
     Parameters
@@ -74,7 +74,8 @@ def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, strib
     a, b : (nn, H) real and imaginary parts of the displacement harmonics U_k (m).
     omega : rad/s.  rop : slip V (m/s).  p_s, p_d, inv_v0, p_ref, free, eps : per node
         (N, N, s/m, N, 1/0, m/s).  ct, st : :func:`dft_tables` with kmax >= 2H.
-    stribeck : use Eq. 1's exponential (mu_s != mu_d).  want_jac : also G and E.
+    stribeck : use Eq. 1's exponential (mu_s != mu_d).  want_jac : also G; want_slope:
+        also E (zeros otherwise).
 
     Returns
     -------
@@ -86,7 +87,7 @@ def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, strib
     nt = ct.shape[2]
     F = np.zeros((nn, H + 1), np.complex128)
     G = np.zeros((nn, 2 * H + 1 if want_jac else 1), np.complex128)
-    E = np.zeros((nn, H + 1 if want_jac else 1), np.complex128)
+    E = np.zeros((nn, H + 1 if want_slope else 1), np.complex128)
     w = np.empty(nt)
     f = np.empty(nt)
     g = np.empty(nt)
@@ -170,6 +171,7 @@ def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, strib
                     sr += g[jj] * cr[jj]
                     si += g[jj] * sn[jj]
                 G[i, m] = complex(inv * sr, -inv * si)
+        if want_slope:
             for k in range(1, H + 1):
                 sr = 0.0
                 si = 0.0
@@ -217,11 +219,13 @@ def aft_band(ke, free, mdiag, G, E, deps, omega):
     Per free node the friction block is -dF/dx with x = (Re U_1..U_H, Im U_1..U_H):
     d F_k / d Re U_l = i l omega (G_(k-l) - G_(k+l)), d F_k / d Im U_l = -l omega
     (G_(k-l) + G_(k+l)) (G_(-m) = conj G_m), plus the rank-one term (dF_k/d eps)(d eps/dx)
-    of the amplitude-dependent regularisation (``deps`` (nn, 2H), zero where eps is fixed).
+    of the amplitude-dependent regularisation (``deps`` (nn, 2H), zero where eps is fixed)
+    when E was computed (``aft_eval(..., want_slope=True)``).
     """
     nn = free.shape[0]
     H = (G.shape[1] - 1) // 2
     B = 2 * H
+    slope = E.shape[1] == H + 1        # E computed (exact Newton), else eps held
     work = _band_frame(ke, free, mdiag, B)
     d = 2 * B
     for i in range(nn):
@@ -240,11 +244,16 @@ def aft_band(ke, free, mdiag, G, E, deps, omega):
                 ri = H + k - 1
                 ca = l - 1
                 cb = H + l - 1
-                ek = E[i, k]
-                work[d + ra - ca, base + ca] += -dfa.real - ek.real * deps[i, ca]
-                work[d + ra - cb, base + cb] += -dfb.real - ek.real * deps[i, cb]
-                work[d + ri - ca, base + ca] += -dfa.imag - ek.imag * deps[i, ca]
-                work[d + ri - cb, base + cb] += -dfb.imag - ek.imag * deps[i, cb]
+                work[d + ra - ca, base + ca] -= dfa.real
+                work[d + ra - cb, base + cb] -= dfb.real
+                work[d + ri - ca, base + ca] -= dfa.imag
+                work[d + ri - cb, base + cb] -= dfb.imag
+                if slope:
+                    ek = E[i, k]
+                    work[d + ra - ca, base + ca] -= ek.real * deps[i, ca]
+                    work[d + ra - cb, base + cb] -= ek.real * deps[i, cb]
+                    work[d + ri - ca, base + ca] -= ek.imag * deps[i, ca]
+                    work[d + ri - cb, base + cb] -= ek.imag * deps[i, cb]
     return work
 
 
@@ -365,3 +374,134 @@ def gbsv(work, kl, ku, rhs):
         for i in range(max(0, j - kv), j):
             x[i] -= work[kv + i - j, j] * xj
     return x, info
+
+
+@njit(cache=True, error_model="numpy")
+def df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag):
+    """Newton matrix of the describing function as 2x2 diagonal blocks D (nn, 2, 2) and
+    the scalar off-diagonal coupling c (nn-1): row i reads c_(i-1) x_(i-1) + D_i x_i +
+    c_i x_(i+1) (the same matrix :func:`df_eval` stores in band form)."""
+    nn = free.shape[0]
+    D = np.zeros((nn, 2, 2))
+    c = np.empty(nn - 1)
+    for e in range(nn - 1):
+        c[e] = -ke[e] * free[e] * free[e + 1]
+    for i in range(nn):
+        if free[i] == 0.0:
+            D[i, 0, 0] = 1.0
+            D[i, 1, 1] = 1.0
+            continue
+        kd = mdiag[i]
+        if i > 0:
+            kd += ke[i - 1]
+        if i < nn - 1:
+            kd += ke[i]
+        a = x[2 * i]
+        b = x[2 * i + 1]
+        kap, dk = _df_kappa(a * a + b * b, omega, p[i], rop, delta2, gain, kink)
+        D[i, 0, 0] = kd - dk * 2 * a * b
+        D[i, 0, 1] = -kap - dk * 2 * b * b
+        D[i, 1, 0] = kap + dk * 2 * a * a
+        D[i, 1, 1] = kd + dk * 2 * a * b
+    return D, c
+
+
+@njit(cache=True, error_model="numpy")
+def block_thomas2(D, c, rhs):
+    """Solve the block-tridiagonal system of :func:`df_blocks` by block LU without
+    pivoting between blocks (2x2 inverses in closed form), O(n). Returns (x, ok): ok is
+    False when a pivot block is singular or the residual exceeds 1e-9 of the right-hand
+    side (a near-singular Schur complement, e.g. on an undamped stretch): then the caller
+    solves with partial pivoting (:func:`gbsv`)."""
+    nn = D.shape[0]
+    Si = np.empty((nn, 2, 2))
+    y = np.empty((nn, 2))
+    s00, s01, s10, s11 = D[0, 0, 0], D[0, 0, 1], D[0, 1, 0], D[0, 1, 1]
+    y0, y1 = rhs[0], rhs[1]
+    for i in range(nn):
+        if i > 0:
+            cc = c[i - 1]
+            p00, p01, p10, p11 = Si[i - 1, 0, 0], Si[i - 1, 0, 1], Si[i - 1, 1, 0], Si[i - 1, 1, 1]
+            s00 = D[i, 0, 0] - cc * cc * p00
+            s01 = D[i, 0, 1] - cc * cc * p01
+            s10 = D[i, 1, 0] - cc * cc * p10
+            s11 = D[i, 1, 1] - cc * cc * p11
+            ya, yb = y[i - 1, 0], y[i - 1, 1]
+            y0 = rhs[2 * i] - cc * (p00 * ya + p01 * yb)
+            y1 = rhs[2 * i + 1] - cc * (p10 * ya + p11 * yb)
+        det = s00 * s11 - s01 * s10
+        if det == 0.0 or not np.isfinite(det):
+            return rhs.copy(), False
+        idet = 1.0 / det
+        Si[i, 0, 0] = s11 * idet
+        Si[i, 0, 1] = -s01 * idet
+        Si[i, 1, 0] = -s10 * idet
+        Si[i, 1, 1] = s00 * idet
+        y[i, 0] = y0
+        y[i, 1] = y1
+    x = np.empty(2 * nn)
+    for i in range(nn - 1, -1, -1):
+        ya, yb = y[i, 0], y[i, 1]
+        if i < nn - 1:
+            ya -= c[i] * x[2 * i + 2]
+            yb -= c[i] * x[2 * i + 3]
+        x[2 * i] = Si[i, 0, 0] * ya + Si[i, 0, 1] * yb
+        x[2 * i + 1] = Si[i, 1, 0] * ya + Si[i, 1, 1] * yb
+    # residual check
+    big = 0.0
+    res = 0.0
+    for i in range(nn):
+        for p in range(2):
+            v = D[i, p, 0] * x[2 * i] + D[i, p, 1] * x[2 * i + 1] - rhs[2 * i + p]
+            if i > 0:
+                v += c[i - 1] * x[2 * i - 2 + p]
+            if i < nn - 1:
+                v += c[i] * x[2 * i + 2 + p]
+            res = max(res, abs(v))
+            big = max(big, abs(rhs[2 * i + p]))
+    return x, bool(res <= 1e-9 * big)
+
+
+@njit(cache=True, error_model="numpy")
+def _norm(r):
+    s = 0.0
+    for v in r:
+        s += v * v
+    return np.sqrt(s)
+
+
+@njit(cache=True, error_model="numpy")
+def df_newton(x0, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, scale,
+              tol, max_iter, r_tol):
+    """:func:`aotdrag.dynamics.harmonic_base._newton` for the describing function, compiled
+    whole (the same damped Newton, backtracking and stopping rule; the block Thomas solve
+    with the pivoting band LU as fallback). Returns (x, iterations, converged, ||r||)."""
+    x = x0.copy()
+    r = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, False)[0]
+    nr = _norm(r)
+    for it in range(1, max_iter + 1):
+        D, c = df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag)
+        dx, ok = block_thomas2(D, c, -r)
+        if not ok:
+            work = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node,
+                           force, True)[1]
+            dx, info = gbsv(work, 2, 2, -r)
+            if info != 0:
+                return x, it, False, nr
+        if not np.all(np.isfinite(dx)):
+            return x, it, False, nr
+        step = 1.0
+        while True:
+            xt = x + step * dx
+            rt = df_eval(xt, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force,
+                         False)[0]
+            nt = _norm(rt)
+            if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
+                break
+            step *= 0.5
+        x = xt
+        r = rt
+        nr = nt
+        if np.max(np.abs(dx)) <= tol * scale and nr <= r_tol:
+            return x, it, True, nr
+    return x, max_iter, False, nr
