@@ -1,0 +1,252 @@
+"""The compiled frequency-domain kernels (dynamics/harmonic_kernels.py) against independent
+numpy references: the AFT friction harmonics against full FFTs (np.fft) of the sampled
+law, the Newton matrices against finite differences of the residual and against the numpy
+band assembly, the band LU against LAPACK; and the solvers' convergence flag against the
+residual it claims."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg.lapack import dgbsv
+
+from aotdrag.dynamics import harmonic as hm
+from aotdrag.dynamics import harmonic_aft as ha
+from aotdrag.dynamics import harmonic_kernels as hk
+from aotdrag.dynamics.harmonic_base import R_TOL, _banded
+
+E, RHO = 210e9, 7850.0
+OD, ID = 0.127, 0.1086
+AREA = math.pi / 4 * (OD ** 2 - ID ** 2)
+FN = RHO * 9.80665 * AREA
+
+
+def _bar(n=60, length=600.0, mu_s=0.3, mu_d=0.3, rop=0.0, v_rot=None):
+    rng = np.random.default_rng(n)
+    h = np.full(n, length / n)
+    fn = FN * rng.uniform(0.5, 1.5, n)                 # a varying contact force
+    return hm.bar_from_elements(h, E * AREA, RHO * AREA, fn, mu_s, mu_d, 0.05, rop,
+                                v_rot=v_rot)
+
+
+def _amplitudes(bar, H, scale, seed=0):
+    """Harmonics decaying along the bar from mid-length (so that some nodes reverse their
+    slip and some do not, and the kernel's reduced grids are exercised)."""
+    rng = np.random.default_rng(seed)
+    nn = bar.n_nodes
+    decay = np.exp(-np.abs(np.arange(nn) - nn // 2) / (nn / 8))[:, None]
+    k = np.arange(1, H + 1)[None, :]
+    U = scale * decay * (rng.normal(size=(nn, H)) + 1j * rng.normal(size=(nn, H))) / k ** 2
+    U[bar.free == 0] = 0.0
+    return U
+
+
+CASES = {"coulomb sliding": {"rop": 0.005}, "coulomb at rest": {},
+         "stribeck sliding": {"mu_s": 0.4, "rop": 0.002},
+         "stribeck at rest": {"mu_s": 0.4},
+         "rotating": {"rop": 0.003, "v_rot": 0.4}}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("H, eta", [(1, 0.1), (3, 0.05), (5, 0.1)])
+def test_aft_kernel_equals_the_fft_reference(case, H, eta):
+    """Friction harmonics F_k and slope harmonics G_m of the direct-DFT kernel (with its
+    reduced grids where the slip cannot reverse) equal those of full inverse/forward FFTs
+    of the same sampled law, to rounding."""
+    bar = _bar(**CASES[case])
+    omega = 90.0
+    for scale in (1e-5, 1e-4, 1e-3):          # tool slip 0.1x .. 10x the ROP
+        U = _amplitudes(bar, H, scale)
+        eps = ha.regularisation(bar, U, omega, eta)
+        nt = ha.samples(H, eta)
+        F0, G0, _ = ha._aft_reference(bar, U, omega, nt, eps, True)
+        F1, G1, _ = ha._aft(bar, U, omega, nt, eps, True)
+        p = float(np.max(bar.p_s))
+        np.testing.assert_allclose(F1, F0, rtol=0, atol=1e-12 * p)
+        np.testing.assert_allclose(G1, G0, rtol=0, atol=1e-12 * float(np.max(np.abs(G0))))
+        # the residual-only call gives the same F
+        F2, _, _ = ha._aft(bar, U, omega, nt, eps, False)
+        np.testing.assert_allclose(F2, F1, rtol=0, atol=1e-13 * p)
+
+
+def test_reduced_grids_are_used_and_exact():
+    """On a sliding bar whose slip reverses only near the tool, most nodes take a grid of
+    16-32 samples instead of 256, and the harmonics still match the full FFT."""
+    bar = _bar(n=200, rop=0.005)
+    H, eta, omega = 3, 0.05, 90.0
+    U = _amplitudes(bar, H, 1e-4) * 0.05 ** np.arange(H)      # a nearly harmonic far field
+    nt = ha.samples(H, eta)
+    zabs = np.empty(H)
+    ns = [hk._coarse_samples(np.ascontiguousarray(U.real), np.ascontiguousarray(U.imag), i,
+                             omega, bar.rop, nt, 16, zabs) for i in range(bar.n_nodes)]
+    ns = np.array(ns)
+    assert np.sum(ns < nt) > bar.n_nodes // 2
+    assert np.sum(ns == nt) > 10                       # the reversing zone keeps them all
+    eps = ha.regularisation(bar, U, omega, eta)
+    F0, _, _ = ha._aft_reference(bar, U, omega, nt, eps, False)
+    F1, _, _ = ha._aft(bar, U, omega, nt, eps, False)
+    np.testing.assert_allclose(F1, F0, rtol=0, atol=1e-13 * float(np.max(bar.p_d)))
+
+
+def test_eps_slope_harmonics_are_the_derivative():
+    """E_k = dF_k/d eps (the exact-Newton term) against a central difference in eps."""
+    bar = _bar(mu_s=0.4, rop=0.002)
+    H, eta, omega = 3, 0.1, 90.0
+    U = _amplitudes(bar, H, 1e-4)
+    eps = ha.regularisation(bar, U, omega, eta)
+    nt = ha.samples(H, eta)
+    _, _, E1 = ha._aft(bar, U, omega, nt, eps, True, None, True)
+    d = 1e-6 * eps
+    Fp = ha._aft(bar, U, omega, nt, eps + d, False)[0]
+    Fm = ha._aft(bar, U, omega, nt, eps - d, False)[0]
+    fd = (Fp - Fm) / (2 * d[:, None])
+    np.testing.assert_allclose(E1[:, 1:], fd[:, 1:], rtol=0,
+                               atol=1e-6 * float(np.max(np.abs(E1))))
+
+
+def _residual(bar, U, omega, eta, node, force):
+    """The AFT residual of harmonic_balance written out in numpy (FFT reference)."""
+    H = U.shape[1]
+    k = np.arange(1, H + 1)
+    eps = ha.regularisation(bar, U, omega, eta)
+    F, _, _ = ha._aft_reference(bar, U, omega, ha.samples(H, eta), eps, False)
+    d = np.diff(U, axis=0) * bar.ke[:, None]
+    KU = np.zeros_like(U)
+    KU[:-1] -= d
+    KU[1:] += d
+    R = KU - (omega * k) ** 2 * bar.m[:, None] * U - F[:, 1:]
+    R[node, 0] += 1j * force
+    R[bar.free == 0] = U[bar.free == 0]
+    return np.concatenate([R.real, R.imag], axis=1).ravel()
+
+
+def test_aft_newton_matrix_against_finite_differences_and_numpy_assembly():
+    """The compiled band matrix with the eps slope is the Jacobian of the full residual
+    (central differences); without it, it equals the numpy assembly of the quasi-Newton
+    matrix (Toeplitz-Hankel blocks of G, harmonic_base._banded)."""
+    bar = _bar(n=24, length=240.0, rop=0.004)
+    H, eta, omega, node, force = 2, 0.2, 90.0, 12, 5e3
+    B, nn = 2 * H, bar.n_nodes
+    U = _amplitudes(bar, H, 2e-4)
+    kk = np.arange(1, H + 1)
+    mdiag = -(omega * kk[None, :]) ** 2 * bar.m[:, None]
+    diag = np.ascontiguousarray(np.concatenate([mdiag, mdiag], axis=1))
+    eps, deps = ha._eps_and_slope(bar, U, omega, eta)
+    _, G, Ek = ha._aft(bar, U, omega, ha.samples(H, eta), eps, True, None, True)
+    work = hk.aft_band(bar.ke, bar.free, diag, G, Ek, deps, omega)
+    A = np.zeros((nn * B, nn * B))
+    for j in range(nn * B):
+        for i in range(max(0, j - B), min(nn * B, j + B + 1)):
+            A[i, j] = work[2 * B + i - j, j]
+    x = np.concatenate([U.real, U.imag], axis=1).ravel()
+    h = 1e-9 * np.max(np.abs(x))
+    J = np.empty_like(A)
+    for j in range(x.size):
+        e = np.zeros_like(x)
+        e[j] = h
+        up = (x + e).reshape(nn, B)
+        dn = (x - e).reshape(nn, B)
+        J[:, j] = (_residual(bar, up[:, :H] + 1j * up[:, H:], omega, eta, node, force)
+                   - _residual(bar, dn[:, :H] + 1j * dn[:, H:], omega, eta, node, force)) / (2 * h)
+    held = np.repeat(bar.free == 0, B)       # held nodes: identity rows, no coupling
+    np.testing.assert_allclose(A[:, ~held], J[:, ~held], rtol=0,
+                               atol=2e-5 * np.max(np.abs(A)))
+    # quasi-Newton matrix: the numpy assembly of the original solver
+    G_only = hk.aft_band(bar.ke, bar.free, diag, G, np.zeros((nn, 1), complex), deps, omega)
+    K_, L_ = np.meshgrid(kk, kk, indexing="ij")
+    dkl, skl = K_ - L_, K_ + L_
+    Gm = np.where(dkl[None] >= 0, G[:, np.abs(dkl)], np.conj(G[:, np.abs(dkl)]))
+    Gp = G[:, skl]
+    lw = omega * L_[None]
+    dFa, dFb = 1j * lw * (Gm - Gp), -lw * (Gm + Gp)
+    blocks = np.empty((nn, B, B))
+    blocks[:, :H, :H], blocks[:, :H, H:] = -dFa.real, -dFb.real
+    blocks[:, H:, :H], blocks[:, H:, H:] = -dFa.imag, -dFb.imag
+    np.testing.assert_allclose(G_only[B:], _banded(bar, blocks, diag, B), rtol=1e-13,
+                               atol=1e-9)
+
+
+@pytest.mark.parametrize("n, B", [(7, 1), (50, 2), (400, 6), (300, 10)])
+def test_band_lu_equals_lapack(n, B):
+    """gbsv (compiled dgbtf2/dgbtrs) against LAPACK's dgbsv: the same pivots, the same
+    solution; a singular matrix is reported, not solved."""
+    rng = np.random.default_rng(n + B)
+    work = np.zeros((3 * B + 1, n), order="F")
+    work[B:] = rng.normal(size=(2 * B + 1, n))
+    b = rng.normal(size=n)
+    x1, info1 = hk.gbsv(work.copy(order="F"), B, B, b)
+    _, _, x2, info2 = dgbsv(B, B, work.copy(order="F"), b)
+    assert info1 == info2 == 0
+    np.testing.assert_allclose(x1, x2, rtol=1e-9, atol=1e-9 * np.max(np.abs(x2)))
+    work[2 * B, n // 2] = 0.0                        # zero a column: singular
+    work[2 * B + 1:, n // 2] = 0.0
+    work[:2 * B, n // 2] = 0.0
+    _, info = hk.gbsv(work.copy(order="F"), B, B, b)
+    assert info == n // 2 + 1
+
+
+def test_describing_function_blocks_are_its_jacobian():
+    """The describing function's 2x2 blocks (block Thomas) are the finite-difference
+    Jacobian of its residual, and the block Thomas solve equals the pivoting band LU."""
+    bar = _bar(n=40, length=400.0, rop=0.003)
+    omega, node, force = 90.0, 20, 8e3
+    mdiag = -omega * omega * bar.m
+    rng = np.random.default_rng(4)
+    x = 1e-4 * rng.normal(size=2 * bar.n_nodes)
+    x[:2] = 0.0
+    args = (omega, bar.p_d, bar.rop, 1e-14, hm.DF_GAIN, hm.KINK, bar.ke, bar.free, mdiag)
+    D, c = hk.df_blocks(x, *args)
+    r, work = hk.df_eval(x, *args, node, force, True)
+    h = 1e-10
+    for j in range(6, 12):
+        e = np.zeros_like(x)
+        e[j] = h
+        col = (hk.df_eval(x + e, *args, node, force, False)[0]
+               - hk.df_eval(x - e, *args, node, force, False)[0]) / (2 * h)
+        i = j // 2
+        np.testing.assert_allclose(D[i, :, j % 2], col[2 * i:2 * i + 2], rtol=1e-5)
+        assert col[2 * i - 2 + j % 2] == pytest.approx(c[i - 1], rel=1e-6)
+    xt, ok = hk.block_thomas2(D, c, -r)
+    xb, info = hk.gbsv(work, 2, 2, -r)
+    assert ok and info == 0
+    np.testing.assert_allclose(xt, xb, rtol=1e-9, atol=1e-12 * np.max(np.abs(xb)))
+
+
+def test_harmonic_balance_with_the_fft_reference_gives_the_same_solution(monkeypatch):
+    """End to end on a sliding bar: the solver run on the numpy FFT reference of the AFT
+    evaluation converges to the same amplitudes as on the compiled kernel."""
+    bar = _bar(n=120, length=1200.0, rop=0.005)
+    node, force, omega = 60, 20e3, 90.0
+    df = hm.describing_function(bar, node, force, omega)
+    fast = ha.harmonic_balance(bar, node, force, omega, harmonics=3, eta=0.1, U0=df.U)
+
+    def reference(bar, U, omega, nt, eps, want_jac, tables=None, want_slope=True):
+        F, G, _ = ha._aft_reference(bar, U, omega, nt, eps, want_jac)
+        return F, G, np.zeros((U.shape[0], 1), complex)
+    monkeypatch.setattr(ha, "_aft", reference)
+    slow = ha.harmonic_balance(bar, node, force, omega, harmonics=3, eta=0.1, U0=df.U)
+    assert fast.converged and slow.converged
+    np.testing.assert_allclose(fast.U, slow.U, rtol=0, atol=1e-7 * np.max(np.abs(slow.U)))
+
+
+@pytest.mark.parametrize("kw", [{"rop": 0.005}, {"rop": 0.0}, {"mu_s": 0.4, "rop": 0.0},
+                                {"mu_s": 0.4, "rop": 0.002}])
+def test_converged_means_a_small_residual(kw):
+    """A solve reported converged satisfies its equations to R_TOL of the tool force and
+    keeps an amplitude comparable with the describing function; a stagnating one (several
+    harmonics on a bar at rest) says converged = False instead of returning a near-zero
+    amplitude as a solution."""
+    bar = _bar(n=50, length=500.0, **kw)
+    node, force, omega = 25, 6e3, 100.0
+    df = hm.describing_function(bar, node, force, omega)
+    if df.converged:                       # the start, closed form or H = 1 AFT
+        assert df.residual <= R_TOL * force
+    res = hm.solve_tools(bar, node, force, omega, 3, eta=0.1)
+    for sol_U, tool in zip(res.U, res.tools):
+        r = _residual(bar, sol_U, omega, 0.1, node, force)
+        if tool.converged:
+            assert np.linalg.norm(r) <= 2 * R_TOL * force
+            if df.converged:
+                assert np.abs(sol_U[node, 0]) > 0.2 * np.abs(df.U[node, 0])
+        else:
+            assert not res.converged
