@@ -250,3 +250,27 @@ def test_converged_means_a_small_residual(kw):
                 assert np.abs(sol_U[node, 0]) > 0.2 * np.abs(df.U[node, 0])
         else:
             assert not res.converged
+
+
+@pytest.mark.parametrize("H", [1, 3])
+def test_block_thomas_equals_the_pivoting_band_lu(H):
+    """The block Thomas solve of the AFT Newton matrix (a sliding bar, wave and friction
+    terms) gives the band LU's solution; a zero pivot block is refused, not solved."""
+    bar = _bar(n=150, length=1500.0, rop=0.004)
+    omega, B = 90.0, 2 * H
+    kk = np.arange(1, H + 1)
+    mdiag = -(omega * kk[None, :]) ** 2 * bar.m[:, None]
+    diag = np.ascontiguousarray(np.concatenate([mdiag, mdiag], axis=1))
+    U = _amplitudes(bar, H, 2e-4)
+    eps = ha.regularisation(bar, U, omega, 0.1)
+    _, G, _ = ha._aft(bar, U, omega, ha.samples(H, 0.1), eps, True)
+    work = hk.aft_band(bar.ke, bar.free, diag, G, np.zeros((bar.n_nodes, 1), complex),
+                       np.zeros((bar.n_nodes, B)), omega)
+    b = np.random.default_rng(H).normal(size=work.shape[1])
+    xt, ok = hk.block_thomas(work, B, b)
+    xb, info = hk.gbsv(work.copy(order="F"), B, B, b)
+    assert ok and info == 0
+    np.testing.assert_allclose(xt, xb, rtol=0, atol=1e-9 * np.max(np.abs(xb)))
+    work[:, 40 * B:41 * B] = 0.0                # node 40's columns: a singular matrix
+    assert not hk.block_thomas(work.copy(order="F"), B, b)[1]
+    assert hk.gbsv(work.copy(order="F"), B, B, b)[1] != 0

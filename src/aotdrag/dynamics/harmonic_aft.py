@@ -173,11 +173,15 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
 
     nt = samples(H, eta)
     tables = dft_tables(nt, 2 * H)
+    no_slope = np.zeros((nn, B))
 
     def evaluate(x, alpha, want_jac):
         U = unpack(x)
         # eps from the iterate itself; its slope enters the Jacobian (exact Newton)
-        eps, deps = _eps_and_slope(bar, U, omega, eta)
+        if EXACT_JACOBIAN:
+            eps, deps = _eps_and_slope(bar, U, omega, eta)
+        else:
+            eps, deps = regularisation(bar, U, omega, eta), no_slope
         F, G, E = _aft(bar, U, omega, nt, eps, want_jac, tables, EXACT_JACOBIAN)
         R = _apply_k(bar, U) + mdiag * U - F[:, 1:]
         R[node, 0] += -1j * (-alpha * force)            # F_e sin = Re(-i F_e e^{iwt})
@@ -186,7 +190,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
         if not want_jac:
             return r, None
         return r, _System(None, B=B, work=aft_band(bar.ke, bar.free, diag, G, E, deps,
-                                                     float(omega)))
+                                                     float(omega)), node_blocks=True)
 
     x0 = np.concatenate([Ustart.real, Ustart.imag], axis=1).ravel()
     info = {"it": 0}

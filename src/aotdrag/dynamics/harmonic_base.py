@@ -9,7 +9,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .harmonic_kernels import gbsv
+from .harmonic_kernels import block_thomas, gbsv
 
 #: Relative sharpness of the regularised sign in the AFT evaluation (eps = ETA * A_i).
 ETA = 0.1
@@ -93,17 +93,20 @@ def _banded(bar: HarmonicBar, blocks: np.ndarray, diag_k: np.ndarray, B: int):
 class _System:
     """Newton matrix in LAPACK band storage (l = u = B, with the B fill-in rows), solved by
     the compiled ``dgbsv`` of :func:`~aotdrag.dynamics.harmonic_kernels.gbsv` (LAPACK's own
-    costs 4x more at these bandwidths, ``scipy.linalg.solve_banded`` 3x more again).
-    ``work`` is the Fortran-ordered (3B+1, N) array of :mod:`.harmonic_kernels`; the older
-    path builds it from the (2B+1, N) ``_banded`` layout."""
+    costs 4x more at these bandwidths, ``scipy.linalg.solve_banded`` 3x more again), or,
+    with ``node_blocks`` (B unknowns per node, scalar coupling between nodes), by the block
+    Thomas solve of :func:`~aotdrag.dynamics.harmonic_kernels.block_thomas` with ``gbsv``
+    as the fallback. ``work`` is the Fortran-ordered (3B+1, N) array of
+    :mod:`.harmonic_kernels`; the older path builds it from the (2B+1, N) ``_banded``
+    layout."""
 
     def __init__(self, bar: HarmonicBar | None, blocks=None, diag_k=None, B: int = 1,
-                 work=None):
+                 work=None, node_blocks=False):
         if work is None:
             ab = _banded(bar, blocks, diag_k, B)
             work = np.empty((3 * B + 1, ab.shape[1]), order="F")
             work[B:] = ab
-        self.work, self.B = work, B
+        self.work, self.B, self.blocks = work, B, node_blocks
 
     @property
     def ab(self):
@@ -111,7 +114,12 @@ class _System:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         B = self.B
-        x, info = gbsv(self.work, B, B, np.ascontiguousarray(rhs, dtype=float))  # LU in place
+        rhs = np.ascontiguousarray(rhs, dtype=float)
+        if self.blocks:
+            x, ok = block_thomas(self.work, B, rhs)
+            if ok:
+                return x
+        x, info = gbsv(self.work, B, B, rhs)          # LU in place
         if info != 0:
             raise np.linalg.LinAlgError(f"singular Newton matrix (dgbsv info {info})")
         return x

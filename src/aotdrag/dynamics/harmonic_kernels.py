@@ -505,3 +505,100 @@ def df_newton(x0, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, forc
         if np.max(np.abs(dx)) <= tol * scale and nr <= r_tol:
             return x, it, True, nr
     return x, max_iter, False, nr
+
+
+@njit(cache=True, error_model="numpy")
+def _invert(M, out):
+    """out = inverse of the small dense M (Gauss-Jordan, partial pivoting; M destroyed).
+    False if a pivot vanishes."""
+    n = M.shape[0]
+    for p in range(n):
+        for q in range(n):
+            out[p, q] = 1.0 if p == q else 0.0
+    for col in range(n):
+        piv = col
+        big = abs(M[col, col])
+        for r in range(col + 1, n):
+            if abs(M[r, col]) > big:
+                big = abs(M[r, col])
+                piv = r
+        if big == 0.0 or not np.isfinite(big):
+            return False
+        if piv != col:
+            for q in range(n):
+                t = M[col, q]
+                M[col, q] = M[piv, q]
+                M[piv, q] = t
+                t = out[col, q]
+                out[col, q] = out[piv, q]
+                out[piv, q] = t
+        ip = 1.0 / M[col, col]
+        for q in range(n):
+            M[col, q] *= ip
+            out[col, q] *= ip
+        for r in range(n):
+            if r != col:
+                f = M[r, col]
+                if f != 0.0:
+                    for q in range(n):
+                        M[r, q] -= f * M[col, q]
+                        out[r, q] -= f * out[col, q]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def block_thomas(work, B, rhs):
+    """Solve the Newton system held in ``dgbsv`` storage (kl = ku = B, :func:`aft_band`)
+    by block LU over the nodes: B x B diagonal blocks, off-diagonal blocks c I (the
+    stiffness coupling), no pivoting between blocks (partial pivoting inside each block's
+    inverse). O(n B^3) and no per-column overhead. Returns (x, ok); ok is False when a
+    Schur complement is singular or the residual exceeds 1e-9 of the right-hand side
+    (then solve with :func:`gbsv`)."""
+    N = work.shape[1]
+    nn = N // B
+    d = 2 * B
+    Sinv = np.empty((nn, B, B))
+    y = np.empty((nn, B))
+    M = np.empty((B, B))
+    for i in range(nn):
+        base = i * B
+        for p in range(B):
+            for q in range(B):
+                M[p, q] = work[d + p - q, base + q]
+            y[i, p] = rhs[base + p]
+        if i > 0:
+            cc = work[d - B, base]              # coupling of node i-1 to node i
+            c2 = cc * cc
+            for p in range(B):
+                acc = 0.0
+                for q in range(B):
+                    M[p, q] -= c2 * Sinv[i - 1, p, q]
+                    acc += Sinv[i - 1, p, q] * y[i - 1, q]
+                y[i, p] -= cc * acc
+        if not _invert(M, Sinv[i]):
+            return rhs.copy(), False
+    x = np.empty(N)
+    t = np.empty(B)
+    for i in range(nn - 1, -1, -1):
+        base = i * B
+        for p in range(B):
+            t[p] = y[i, p]
+        if i < nn - 1:
+            cc = work[d - B, base + B]
+            for p in range(B):
+                t[p] -= cc * x[base + B + p]
+        for p in range(B):
+            acc = 0.0
+            for q in range(B):
+                acc += Sinv[i, p, q] * t[q]
+            x[base + p] = acc
+    res = 0.0
+    big = 0.0
+    for j in range(N):
+        big = max(big, abs(rhs[j]))
+    for i in range(N):
+        v = -rhs[i]
+        for j in range(max(0, i - B), min(N, i + B + 1)):
+            v += work[d + i - j, j] * x[j]
+        res = max(res, abs(v))
+    return x, bool(np.isfinite(res) and res <= 1e-9 * big)
