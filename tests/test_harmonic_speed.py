@@ -274,3 +274,17 @@ def test_block_thomas_equals_the_pivoting_band_lu(H):
     work[:, 40 * B:41 * B] = 0.0                # node 40's columns: a singular matrix
     assert not hk.block_thomas(work.copy(order="F"), B, b)[1]
     assert hk.gbsv(work.copy(order="F"), B, B, b)[1] != 0
+
+
+@pytest.mark.parametrize("H, nt", [(2, 64), (3, 128), (5, 256)])
+def test_compiled_amplitudes_equal_the_fft_time_history(H, nt):
+    """Envelope and velocity amplitude (half peak-to-peak on the sample grid) of the
+    compiled synthesis equal those of the irfft time history."""
+    rng = np.random.default_rng(H)
+    U = rng.normal(size=(40, H)) + 1j * rng.normal(size=(40, H))
+    u, v = ha.time_history(U, 90.0, nt)
+    ct, st = hk.dft_tables(nt, H)
+    env, vel = hk.amplitudes(np.ascontiguousarray(U.real), np.ascontiguousarray(U.imag),
+                             90.0, ct[:1], st[:1])
+    np.testing.assert_allclose(env, 0.5 * (u.max(axis=1) - u.min(axis=1)), rtol=1e-13)
+    np.testing.assert_allclose(vel, 0.5 * (v.max(axis=1) - v.min(axis=1)), rtol=1e-13)

@@ -66,7 +66,7 @@ from scipy.linalg import solve_banded
 
 from ..errors import InputError
 from .envelope import DEFAULT_THRESHOLD, influence_extent
-from .harmonic_aft import harmonic_balance, mean_friction, samples, time_history
+from .harmonic_aft import harmonic_balance, mean_friction, samples
 from .harmonic_base import (
     ETA,
     R_TOL,
@@ -75,7 +75,7 @@ from .harmonic_base import (
     _Solve,
     _with_continuation,
 )
-from .harmonic_kernels import df_eval, df_newton
+from .harmonic_kernels import amplitudes, df_eval, df_newton, dft_tables
 from .periodic import straight_string
 
 __all__ = ["HarmonicBar", "HarmonicResult", "ToolHarmonic", "bar_from_elements",
@@ -410,9 +410,10 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
             env = np.abs(sol.U[:, 0])
             vel = w * env
         else:
-            u, v = time_history(sol.U, w, nt)
-            env = 0.5 * (u.max(axis=1) - u.min(axis=1))
-            vel = 0.5 * (v.max(axis=1) - v.min(axis=1))
+            # peak-to-peak of the synthesised u(t), u'(t) on the AFT grid (compiled)
+            ct, st = dft_tables(nt, H)
+            env, vel = amplitudes(np.ascontiguousarray(sol.U.real),
+                                  np.ascontiguousarray(sol.U.imag), float(w), ct[:1], st[:1])
             # AFT on a sliding string can settle on a near-zero amplitude and call it
             # converged; the describing function it started from bounds a real response
             # within tens of per cent, so a collapse far below it is not a solution.

@@ -602,3 +602,41 @@ def block_thomas(work, B, rhs):
             v += work[d + i - j, j] * x[j]
         res = max(res, abs(v))
     return x, bool(np.isfinite(res) and res <= 1e-9 * big)
+
+
+@njit(cache=True, error_model="numpy")
+def amplitudes(a, b, omega, ct, st):
+    """Half the peak-to-peak of u = Re sum U_k e^(ik theta) and of its velocity on the
+    level-0 grid of :func:`dft_tables` (nt samples), per node: the envelope (m) and the
+    velocity amplitude (m/s) that ``harmonic_aft.time_history`` + max/min give."""
+    nn, H = a.shape
+    nt = ct.shape[2]
+    env = np.empty(nn)
+    vel = np.empty(nn)
+    u = np.empty(nt)
+    v = np.empty(nt)
+    for i in range(nn):
+        for j in range(nt):
+            u[j] = 0.0
+            v[j] = 0.0
+        for k in range(H):
+            ak = a[i, k]
+            bk = b[i, k]
+            wk = omega * (k + 1)
+            cr = ct[0, k + 1]
+            sn = st[0, k + 1]
+            for j in range(nt):
+                u[j] += ak * cr[j] - bk * sn[j]
+                v[j] -= wk * (ak * sn[j] + bk * cr[j])
+        umin = u[0]
+        umax = u[0]
+        vmin = v[0]
+        vmax = v[0]
+        for j in range(1, nt):
+            umin = min(umin, u[j])
+            umax = max(umax, u[j])
+            vmin = min(vmin, v[j])
+            vmax = max(vmax, v[j])
+        env[i] = 0.5 * (umax - umin)
+        vel[i] = 0.5 * (vmax - vmin)
+    return env, vel
