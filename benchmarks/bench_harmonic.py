@@ -9,8 +9,9 @@ Run:  NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 PYTHONPATH=src .venv/bin/python
   against the coupled dynamics (``analysis.validation.compare_depth``, mean-field fixed point,
   the reference), at the case's own mesh. Results are cached per well in ``--cache``
   (JSON, default out/harmonic-family.json): a second run only computes what is missing.
---speed: (a) harmonic_straight vs simulate_straight on the same straight string; (b) the
-  default AOT model (model.run) vs ``aotdrag dynamic`` (compare_depth, coupled) on the case
+--speed: (a) harmonic_straight (H = 1 and H = 3) vs simulate_straight on the same straight
+  string; (b) the AOT models (model.run: averaged, harmonic H = 1, and the multi-harmonic
+  candidates of SPEED_SETTINGS) vs ``aotdrag dynamic`` (compare_depth, coupled) on the case
   study at equal mesh. Ratios measured side by side in one run.
 """
 
@@ -132,7 +133,14 @@ def table(rows):
               f"{int(np.sum(np.abs(e) <= 5))}/{e.size} |")
 
 
+#: multi-harmonic settings timed by --speed (H, eta): the candidates for the default model
+SPEED_SETTINGS = ((3, 0.1), (3, 0.05), (5, 0.1))
+
+
 def speed():
+    """Ratios side by side in one run: (a) the straight string in the frequency domain
+    (describing function, and H = 3 harmonic balance) against the time domain; (b) the AOT
+    models (model.run) against ``aotdrag dynamic`` (coupled) on the case study."""
     from aotdrag.dynamics import harmonic_straight, simulate_straight
     for el in (5.0, 2.0):
         kw = {"length": 4000.0, "od": 0.127, "id": 0.1086, "inclination": 90.0,
@@ -140,24 +148,31 @@ def speed():
               "element_length": el}
         simulate_straight(**kw)
         harmonic_straight(**kw)
+        harmonic_straight(**kw, harmonics=3)
         td, t_td = _timed(lambda kw=kw: simulate_straight(**kw), 3)
-        hb, t_hb = _timed(lambda kw=kw: harmonic_straight(**kw), 3)
+        hb, t_hb = _timed(lambda kw=kw: harmonic_straight(**kw), 5)
+        h3, t_h3 = _timed(lambda kw=kw: harmonic_straight(**kw, harmonics=3), 3)
         print(f"straight string 4 km, {len(td.x) - 1} elements of {el:g} m: time domain "
-              f"{t_td * 1e3:.1f} ms (gain {td.mean_tension_change[0] / 1e3:.1f} kN), "
-              f"describing function {t_hb * 1e3:.1f} ms (gain {hb.hookload_change / 1e3:.1f} "
-              f"kN): ratio {t_td / t_hb:.1f}x")
+              f"{t_td * 1e3:.1f} ms (gain {td.mean_tension_change[0] / 1e3:.1f} kN); "
+              f"describing function {t_hb * 1e3:.2f} ms (gain {hb.hookload_change / 1e3:.1f} "
+              f"kN): ratio {t_td / t_hb:.1f}x; H = 3, eta = 0.1: {t_h3 * 1e3:.1f} ms (gain "
+              f"{h3.hookload_change / 1e3:.1f} kN, {h3.iterations} Newton steps): ratio "
+              f"{t_td / t_h3:.1f}x", flush=True)
     case = aotdrag.load_case(CASE)
     model.run(case)
     cmp, t_dyn = _timed(lambda: compare_depth(case, coupled_iterations=3), 1)
     print(f"case study: aotdrag dynamic (coupled, {cmp.row['coupled_iterations']} extra runs) "
-          f"{t_dyn:.2f} s, gain {cmp.row['gain_dynamic_coupled_N'] / 1e3:.1f} kN")
-    for kind in ("averaged", "harmonic"):
-        c = _with_model(case, kind)
+          f"{t_dyn:.2f} s, gain {cmp.row['gain_dynamic_coupled_N'] / 1e3:.1f} kN", flush=True)
+    runs = [("averaged", {}), ("harmonic", {})]
+    runs += [("harmonic", {"harmonics": H, "eta": eta}) for H, eta in SPEED_SETTINGS]
+    for kind, opts in runs:
+        c = _with_model(case, kind, **opts)
         model.run(c)
-        res, t = _timed(lambda c=c: model.run(c), 5)
-        print(f"  {kind}: {t * 1e3:.1f} ms, gain "
-              f"{(res.with_aot.hookload - res.base.hookload) / 1e3:.1f} kN: ratio "
-              f"{t_dyn / t:.0f}x")
+        res, t = _timed(lambda c=c: model.run(c), 5 if not opts else 3)
+        label = kind + "".join(f" {k}={v}" for k, v in opts.items())
+        print(f"  {label}: {t * 1e3:.1f} ms, gain "
+              f"{(res.with_aot.hookload - res.base.hookload) / 1e3:.2f} kN: ratio "
+              f"{t_dyn / t:.0f}x", flush=True)
 
 
 def main():

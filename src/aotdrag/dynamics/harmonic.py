@@ -24,15 +24,23 @@ Two solvers, the second started from the first:
   Newton's method on the banded real system of (Re U, Im U), with the exact Jacobian of the
   amplitude dependence.
 * **H harmonics with alternating frequency-time (AFT) friction** (:func:`harmonic_balance`):
-  the velocity is synthesised on N_t time samples (inverse FFT), the friction evaluated
-  there, and its harmonics taken back by FFT. The friction Jacobian is the Toeplitz-plus-Hankel
-  matrix of the harmonics of dP/dw (one FFT per node), so each Newton step solves one
-  banded system of bandwidth 2H per side. The sign of Eq. 1 is regularised as
+  the velocity is synthesised on N_t time samples, the friction evaluated there, and its
+  harmonics taken back (a direct DFT of only the k = 0..H and 2H+1 harmonics needed; the
+  compiled kernels of :mod:`.harmonic_kernels`, pinned to full FFTs in the tests). The
+  friction Jacobian is the Toeplitz-plus-Hankel matrix of the harmonics of dP/dw, so each
+  Newton step solves one block-tridiagonal system (2H unknowns per node). The sign of Eq. 1
+  is regularised as
   w / sqrt(w^2 + eps_i^2) with eps_i = eta times the node's own velocity amplitude, so that
   every node sees the same relative sharpness (and N_t resolves it); eta -> 0 recovers Coulomb.
 
 Robustness: Newton with a backtracking line search; if it stalls, continuation in the force
-(the tool force is ramped up and each step starts from the previous solution).
+(the tool force is ramped up and each step starts from the previous solution). A solve is
+converged only when the step is small *and* the residual is below R_TOL = 1e-6 of the tool
+force (a small step alone is not enough: the friction Jacobian ~ P/eps is stiff at small
+amplitudes, so a stagnating Newton took tiny steps towards a near-zero amplitude and called
+it converged). Several harmonics on a bar at rest (V = 0) do not converge yet (the
+regularised law is then homogeneous of degree 0 in U and Newton stalls at a residual of a
+few per cent of F_e): such solves say so (``converged`` False).
 
 The mean (k = 0) part decouples: the friction depends on the velocity only, so the mean
 displacement does not enter it. Its source, the period-mean relative friction, gives the

@@ -1,10 +1,13 @@
 """H-harmonic balance with alternating frequency-time (AFT) friction, the second solver of
 :mod:`aotdrag.dynamics.harmonic` (see its docstring for the model and the notation).
 
-The velocity of each node is synthesised on N_t samples per period (inverse FFT), the
-regularised Eq. 1 friction evaluated there and its harmonics taken back by FFT; the friction
-Jacobian is the Toeplitz-plus-Hankel matrix of the harmonics of dP/dw, so each Newton step
-solves one banded system of bandwidth 2H per side.
+The velocity of each node is synthesised on N_t samples per period, the regularised Eq. 1
+friction evaluated there and its harmonics taken back, node by node in the compiled kernel
+:func:`~aotdrag.dynamics.harmonic_kernels.aft_eval` (direct DFT of only the harmonics
+needed; a node whose slip cannot reverse on a coarser subset of the grid, exact to
+rounding); :func:`_aft_reference` is the numpy FFT version it is tested against. The
+friction Jacobian is the Toeplitz-plus-Hankel matrix of the harmonics of dP/dw, so each
+Newton step solves one block-tridiagonal system (2H unknowns per node, block Thomas).
 """
 
 from __future__ import annotations
