@@ -167,7 +167,9 @@ def test_averaged_vs_dynamic_frame(straight):
                 "diff_N", "diff_pct", "wob_dynamic_N", "L_dynamic_m", "u_max_dynamic_m",
                 "time_averaged_s", "time_dynamic_s", "time_ratio"):
         assert col in df.columns
-    assert df["time_ratio"].iloc[0] > 1
+    # times are reported, not asserted (speed lives in benchmarks/)
+    assert df["time_ratio"].iloc[0] == pytest.approx(
+        df["time_dynamic_s"].iloc[0] / df["time_averaged_s"].iloc[0])
 
 
 # ---- zero force, several tools, boundary conditions ------------------------------------
@@ -246,8 +248,8 @@ def test_fixed_bit_moves_the_gain_to_the_bit(case_study):
 def test_bad_input(straight):
     case, mesh, base = straight
     op = case.operation
-    with pytest.raises(InputError, match="rotation"):
-        simulate(mesh, base, Operation("rotate_off_bottom", LENGTH))
+    with pytest.raises(InputError, match="rotates"):   # rotation is smooth: no v_reg
+        simulate(mesh, base, Operation("rotate_off_bottom", LENGTH), v_reg=0.01)
     with pytest.raises(InputError, match="contact_force"):
         simulate(mesh, base.contact_force[:-1], op)
     with pytest.raises(InputError, match="contact_force"):
