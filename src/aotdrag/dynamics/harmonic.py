@@ -24,15 +24,23 @@ Two solvers, the second started from the first:
   Newton's method on the banded real system of (Re U, Im U), with the exact Jacobian of the
   amplitude dependence.
 * **H harmonics with alternating frequency-time (AFT) friction** (:func:`harmonic_balance`):
-  the velocity is synthesised on N_t time samples (inverse FFT), the friction evaluated
-  there, and its harmonics taken back by FFT. The friction Jacobian is the Toeplitz-plus-Hankel
-  matrix of the harmonics of dP/dw (one FFT per node), so each Newton step solves one
-  banded system of bandwidth 2H per side. The sign of Eq. 1 is regularised as
+  the velocity is synthesised on N_t time samples, the friction evaluated there, and its
+  harmonics taken back (a direct DFT of only the k = 0..H and 2H+1 harmonics needed; the
+  compiled kernels of :mod:`.harmonic_kernels`, pinned to full FFTs in the tests). The
+  friction Jacobian is the Toeplitz-plus-Hankel matrix of the harmonics of dP/dw, so each
+  Newton step solves one block-tridiagonal system (2H unknowns per node). The sign of Eq. 1
+  is regularised as
   w / sqrt(w^2 + eps_i^2) with eps_i = eta times the node's own velocity amplitude, so that
   every node sees the same relative sharpness (and N_t resolves it); eta -> 0 recovers Coulomb.
 
 Robustness: Newton with a backtracking line search; if it stalls, continuation in the force
-(the tool force is ramped up and each step starts from the previous solution).
+(the tool force is ramped up and each step starts from the previous solution). A solve is
+converged only when the step is small *and* the residual is below R_TOL = 1e-6 of the tool
+force (a small step alone is not enough: the friction Jacobian ~ P/eps is stiff at small
+amplitudes, so a stagnating Newton took tiny steps towards a near-zero amplitude and called
+it converged). Several harmonics on a bar at rest (V = 0) do not converge yet (the
+regularised law is then homogeneous of degree 0 in U and Newton stalls at a residual of a
+few per cent of F_e): such solves say so (``converged`` False).
 
 The mean (k = 0) part decouples: the friction depends on the velocity only, so the mean
 displacement does not enter it. Its source, the period-mean relative friction, gives the
@@ -66,18 +74,16 @@ from scipy.linalg import solve_banded
 
 from ..errors import InputError
 from .envelope import DEFAULT_THRESHOLD, influence_extent
-from .harmonic_aft import harmonic_balance, mean_friction, samples, time_history
+from .harmonic_aft import harmonic_balance, mean_friction, samples
 from .harmonic_base import (
     ETA,
+    R_TOL,
     HarmonicBar,
-    _apply_k,
-    _banded,
     _lump,
-    _newton,
     _Solve,
-    _System,
     _with_continuation,
 )
+from .harmonic_kernels import amplitudes, df_eval, df_newton, dft_tables
 from .periodic import straight_string
 
 __all__ = ["HarmonicBar", "HarmonicResult", "ToolHarmonic", "bar_from_elements",
@@ -86,6 +92,9 @@ __all__ = ["HarmonicBar", "HarmonicResult", "ToolHarmonic", "bar_from_elements",
 
 #: Softening of the no-reversal kink A = V of the describing function, relative to V^2.
 KINK = 0.3
+#: Step tolerance (relative to the amplitude scale) of the intermediate levels of the
+#: describing function's continuation in the |U| regularisation (they only make a start).
+LEVEL_TOL = 1e-3
 #: First-harmonic gain of Coulomb friction for a harmonic slip (harmonic balance).
 DF_GAIN = 4.0 / math.pi
 
@@ -224,29 +233,19 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
     if U0 is not None:
         deltas = deltas[-1:]          # warm start (e.g. the next mean-field iteration)
     mdiag = -omega * omega * bar.m
-    fixed = bar.free == 0
-
+    r_tol = R_TOL * abs(float(force))
     state = {"delta2": deltas[0] ** 2}
 
-    def res_jac(x, alpha):
-        a, b = x[0::2], x[1::2]
-        r2 = a * a + b * b
-        kap, dk = _df_kappa(r2, omega, p, bar.rop, state["delta2"], gain)
-        Ka, Kb = _apply_k(bar, a), _apply_k(bar, b)
-        # F_e sin(wt) = Re(-i F_e e^(iwt)): complex force -i F_e
-        ra = Ka + mdiag * a - kap * b
-        rb = Kb + mdiag * b + kap * a
-        rb[node] += alpha * force
-        ra[fixed], rb[fixed] = a[fixed], b[fixed]
-        r = np.empty(2 * nn)
-        r[0::2], r[1::2] = ra, rb
-        blocks = np.zeros((nn, 2, 2))
-        blocks[:, 0, 0] = -dk * 2 * a * b
-        blocks[:, 0, 1] = -kap - dk * 2 * b * b
-        blocks[:, 1, 0] = kap + dk * 2 * a * a
-        blocks[:, 1, 1] = dk * 2 * a * b
-        diag = np.stack([mdiag, mdiag], axis=1)
-        return r, _System(bar, blocks, diag, 2), 2
+    def evaluate(x, alpha):
+        return df_eval(x, float(omega), p, float(bar.rop), state["delta2"], float(gain), KINK,
+                       bar.ke, bar.free, mdiag, int(node), float(alpha * force), False)[0]
+
+    def newton(x, alpha, step_tol, res_tol):
+        # the damped Newton of harmonic_base._newton, compiled whole
+        return df_newton(np.ascontiguousarray(x, dtype=float), float(omega), p,
+                         float(bar.rop), state["delta2"], float(gain), KINK, bar.ke,
+                         bar.free, mdiag, int(node), float(alpha * force), float(u_ref),
+                         float(step_tol), int(max_iter), float(res_tol))
 
     x0 = np.zeros(2 * nn) if U0 is None else np.column_stack(
         [np.real(U0[:, 0]), np.imag(U0[:, 0])]).ravel()
@@ -257,17 +256,24 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
         d = deltas[0]
         for k in range(40):
             state["delta2"] = d * d
-            x, it, ok, nr = _newton(lambda z: res_jac(z, alpha), x, u_ref, tol, max_iter)
+            # intermediate levels only make a start: a loose step tolerance; the last
+            # level to ``tol`` and to a residual below R_TOL F_e
+            last = bar.rop > 0 and (d <= delta_end * (1 + 1e-9) or len(deltas) == 1)
+            x, it, ok, nr = newton(x, alpha, tol if last or bar.rop <= 0 else LEVEL_TOL,
+                                   r_tol * alpha if last else np.inf)
             info.update(it=info.get("it", 0) + it, nr=nr)
             # down to delta_end, and (at rest) below 1e-6 of the solution's own amplitude
             u_top = float(np.max(np.hypot(x[0::2], x[1::2])))
             target = delta_end if bar.rop > 0 else min(delta_end, 1e-6 * u_top)
             if d <= target * (1 + 1e-9) or (k == 0 and len(deltas) == 1 and bar.rop > 0):
+                if not last:        # at rest the last level is known only now
+                    x, it, ok, nr = newton(x, alpha, tol, r_tol * alpha)
+                    info.update(it=info["it"] + it, nr=nr)
                 break
             d = max(d / 30.0, target)
         return x, ok
     x, steps = _with_continuation(solve_at, x0)
-    r, _, _ = res_jac(x, 1.0)
+    r = evaluate(x, 1.0)
     U = (x[0::2] + 1j * x[1::2]).reshape(nn, 1)
     return _Solve(U, info["it"], steps == 0 or bool(np.linalg.norm(r) < 1e-6 * force),
                   float(np.linalg.norm(r)), steps)
@@ -352,7 +358,13 @@ def _mean_static(bar: HarmonicBar, f0: np.ndarray) -> np.ndarray:
     nn = bar.n_nodes
     if np.all(bar.free == 1):
         return np.zeros(nn)            # a bar free at both ends has no static mean state
-    ab = _banded(bar, np.zeros((nn, 1, 1)), np.zeros((nn, 1)), 1)
+    ab = np.zeros((3, nn))                    # K in banded form, held nodes identity
+    ab[1, :-1] += bar.ke
+    ab[1, 1:] += bar.ke
+    ab[1] = np.where(bar.free == 0, 1.0, ab[1])
+    up = -bar.ke * bar.free[:-1] * bar.free[1:]
+    ab[0, 1:] = up
+    ab[2, :-1] = up
     rhs = np.where(bar.free == 0, 0.0, f0)
     return solve_banded((1, 1), ab, rhs, check_finite=False)
 
@@ -406,9 +418,10 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
             env = np.abs(sol.U[:, 0])
             vel = w * env
         else:
-            u, v = time_history(sol.U, w, nt)
-            env = 0.5 * (u.max(axis=1) - u.min(axis=1))
-            vel = 0.5 * (v.max(axis=1) - v.min(axis=1))
+            # peak-to-peak of the synthesised u(t), u'(t) on the AFT grid (compiled)
+            ct, st = dft_tables(nt, H)
+            env, vel = amplitudes(np.ascontiguousarray(sol.U.real),
+                                  np.ascontiguousarray(sol.U.imag), float(w), ct[:1], st[:1])
             # AFT on a sliding string can settle on a near-zero amplitude and call it
             # converged; the describing function it started from bounds a real response
             # within tens of per cent, so a collapse far below it is not a solution.

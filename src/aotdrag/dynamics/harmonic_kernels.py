@@ -1,0 +1,642 @@
+"""Compiled kernels of the frequency-domain solvers (:mod:`aotdrag.dynamics.harmonic_aft`,
+:mod:`aotdrag.dynamics.harmonic`): the per-node alternating frequency-time (AFT) evaluation
+of the regularised Eq. 1 friction and the assembly of the banded Newton matrix.
+
+The AFT kernel does per node what the numpy reference (``harmonic_aft._aft_reference``:
+irfft, law, rfft) does on the whole (nodes x samples) array, without the full transforms:
+the H velocity harmonics are synthesised on the N_t samples from cos/sin tables and only
+the harmonics the solver needs are projected back (a direct DFT): k = 0..H of the friction
+force, m = 0..2H of its slope dP/dw (Toeplitz-Hankel Jacobian) and k = 1..H of its
+derivative in the regularisation width eps (the exact Jacobian of eps = eta A(U)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["aft_band", "aft_eval", "df_eval", "dft_tables", "gbsv"]
+
+
+def dft_tables(nt: int, kmax: int):
+    """cos(k theta_j), sin(k theta_j) for k = 0..kmax on the grids theta_j = 2 pi j / n of
+    n = nt, nt/2, ... down to 16 samples: (levels, kmax+1, nt) each, level l holding the
+    n = nt / 2^l grid in its first n columns (a row per harmonic, contiguous, so that the
+    compiled loops vectorise)."""
+    levels = max(1, int(np.log2(nt // 16)) + 1) if nt >= 16 else 1
+    ct = np.zeros((levels, kmax + 1, nt))
+    st = np.zeros((levels, kmax + 1, nt))
+    for lev in range(levels):
+        n = nt >> lev
+        arg = np.outer(np.arange(kmax + 1), 2.0 * np.pi * np.arange(n) / n)
+        ct[lev, :, :n] = np.cos(arg)
+        st[lev, :, :n] = np.sin(arg)
+    return ct, st
+
+
+#: Exponent of the aliasing bound of a reduced grid: exp(-ALIAS) = 4e-18.
+ALIAS = 40.0
+
+
+@njit(cache=True, error_model="numpy")
+def _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs):
+    """Samples per period needed at node i: with slip V + sum Re(Z_k e^(ik theta)) and
+    sum |Z_k| e^(k y) < |V| the slip stays off the imaginary axis (where sign, |w| and the
+    regularised root are singular) for |Im theta| < y, so a harmonic's coefficients fall
+    as exp(-k y) and an n-sample grid aliases them by ~exp(-(n - 2H) y / 2). The smallest
+    power-of-two subset of the nt grid with (n - 2H) y / 2 >= ALIAS at y = the strip;
+    nt where the slip can reverse."""
+    H = a.shape[1]
+    if v_abs <= 0.0:
+        return nt
+    for k in range(H):
+        zabs[k] = omega * (k + 1) * np.sqrt(a[i, k] * a[i, k] + b[i, k] * b[i, k])
+    n = nt_min
+    while n < nt:
+        y = 2.0 * ALIAS / (n - 2 * H)
+        if y < 30.0:
+            g = 0.0
+            for k in range(H):
+                g += zabs[k] * np.exp((k + 1) * y)
+            if g < 0.999 * v_abs:
+                return n
+        n *= 2
+    return nt
+
+
+@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, stribeck,
+             want_jac, want_slope):
+    """Friction harmonics of f = -[P(V + u') - P_ref] per node (Eq. 2, Eq. 1 regularised).
+
+    Parameters
+    ----------
+    a, b : (nn, H) real and imaginary parts of the displacement harmonics U_k (m).
+    omega : rad/s.  rop : slip V (m/s).  p_s, p_d, inv_v0, p_ref, free, eps : per node
+        (N, N, s/m, N, 1/0, m/s).  ct, st : :func:`dft_tables` with kmax >= 2H.
+    stribeck : use Eq. 1's exponential (mu_s != mu_d).  want_jac : also G; want_slope:
+        also E (zeros otherwise).
+
+    Returns
+    -------
+    F : (nn, H+1) complex, F_k (F_0 the mean, F_k = 2/N_t sum f e^(-ik theta)).
+    G : (nn, 2H+1) complex harmonics (1/N_t sum) of g = -dP/dw (zeros unless want_jac).
+    E : (nn, H+1) complex, d F_k / d eps (zeros unless want_jac).
+    """
+    nn, H = a.shape
+    nt = ct.shape[2]
+    F = np.zeros((nn, H + 1), np.complex128)
+    G = np.zeros((nn, 2 * H + 1 if want_jac else 1), np.complex128)
+    E = np.zeros((nn, H + 1 if want_slope else 1), np.complex128)
+    w = np.empty(nt)
+    f = np.empty(nt)
+    g = np.empty(nt)
+    e = np.empty(nt)
+    zabs = np.empty(H)
+    v_abs = abs(rop)
+    nt_min = 16
+    while nt_min < 4 * H + 2 and nt_min < nt:
+        nt_min *= 2
+    nt_min = max(nt_min, nt >> (ct.shape[0] - 1))
+    for i in range(nn):
+        if free[i] == 0.0:
+            continue                   # held node: no relative friction
+        # samples: a node whose slip cannot reverse has a law analytic in a strip of
+        # complex time; a subset of the grid then gives the harmonics to rounding
+        n_s = _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs)
+        lev = 0
+        while (nt >> lev) > n_s:
+            lev += 1
+        inv = 1.0 / n_s
+        for jj in range(n_s):
+            w[jj] = rop
+        for k in range(H):
+            wk = omega * (k + 1)
+            ca = -wk * a[i, k]
+            cb = -wk * b[i, k]
+            cr = ct[lev, k + 1]
+            sn = st[lev, k + 1]
+            for j in range(n_s):       # Re(i wk U e^(ik theta))
+                w[j] += ca * sn[j] + cb * cr[j]
+        ep = eps[i]
+        ep2 = ep * ep
+        pd = p_d[i]
+        dps = p_s[i] - pd
+        iv = inv_v0[i]
+        pr = p_ref[i]
+        if stribeck:
+            for j in range(n_s):
+                wj = w[j]
+                ir = 1.0 / np.sqrt(wj * wj + ep2)
+                aw = abs(wj)
+                ex = np.exp(-aw * iv)
+                pk = pd + dps * ex
+                f[j] = pr - pk * wj * ir
+                if want_jac:
+                    ir3 = ir * ir * ir
+                    g[j] = -(pk * ep2 * ir3 - dps * iv * ex * aw * ir)
+                    e[j] = pk * wj * ep * ir3
+        elif want_jac:
+            for j in range(n_s):
+                wj = w[j]
+                ir = 1.0 / np.sqrt(wj * wj + ep2)
+                ir3 = ir * ir * ir
+                f[j] = pr - pd * wj * ir
+                g[j] = -pd * ep2 * ir3
+                e[j] = pd * wj * ep * ir3
+        else:
+            for j in range(n_s):
+                wj = w[j]
+                f[j] = pr - pd * wj / np.sqrt(wj * wj + ep2)
+        s0 = 0.0
+        for j in range(n_s):
+            s0 += f[j]
+        F[i, 0] = s0 * inv
+        for k in range(1, H + 1):
+            sr = 0.0
+            si = 0.0
+            cr = ct[lev, k]
+            sn = st[lev, k]
+            for jj in range(n_s):
+                sr += f[jj] * cr[jj]
+                si += f[jj] * sn[jj]
+            F[i, k] = complex(2.0 * inv * sr, -2.0 * inv * si)
+        if want_jac:
+            for m in range(2 * H + 1):
+                sr = 0.0
+                si = 0.0
+                cr = ct[lev, m]
+                sn = st[lev, m]
+                for jj in range(n_s):
+                    sr += g[jj] * cr[jj]
+                    si += g[jj] * sn[jj]
+                G[i, m] = complex(inv * sr, -inv * si)
+        if want_slope:
+            for k in range(1, H + 1):
+                sr = 0.0
+                si = 0.0
+                cr = ct[lev, k]
+                sn = st[lev, k]
+                for jj in range(n_s):
+                    sr += e[jj] * cr[jj]
+                    si += e[jj] * sn[jj]
+                E[i, k] = complex(2.0 * inv * sr, -2.0 * inv * si)
+    return F, G, E
+
+
+@njit(cache=True, error_model="numpy")
+def _band_frame(ke, free, mdiag, B):
+    """LAPACK ``dgbsv`` storage (kl = ku = B, 3B+1 rows incl. the fill-in) of K (x) I_B with
+    the per-node diagonal ``mdiag`` (nn, B): returns (work, kdiag). Held nodes: identity."""
+    nn = free.shape[0]
+    N = nn * B
+    work = np.zeros((N, 3 * B + 1)).T           # Fortran order, as LAPACK wants it
+    kdiag = np.zeros(nn)
+    for e in range(nn - 1):
+        kdiag[e] += ke[e]
+        kdiag[e + 1] += ke[e]
+    d = 2 * B
+    for i in range(nn):
+        for p in range(B):
+            col = i * B + p
+            if free[i] == 0.0:
+                work[d, col] = 1.0
+            else:
+                work[d, col] = kdiag[i] + mdiag[i, p]
+    for e in range(nn - 1):
+        up = -ke[e] * free[e] * free[e + 1]
+        for p in range(B):
+            # row (e, p), col (e+1, p) and row (e+1, p), col (e, p)
+            work[d - B, (e + 1) * B + p] = up
+            work[d + B, e * B + p] = up
+    return work
+
+
+@njit(cache=True, error_model="numpy")
+def aft_band(ke, free, mdiag, G, E, deps, omega):
+    """Newton matrix of the AFT harmonic balance in ``dgbsv`` storage (kl = ku = 2H).
+
+    Per free node the friction block is -dF/dx with x = (Re U_1..U_H, Im U_1..U_H):
+    d F_k / d Re U_l = i l omega (G_(k-l) - G_(k+l)), d F_k / d Im U_l = -l omega
+    (G_(k-l) + G_(k+l)) (G_(-m) = conj G_m), plus the rank-one term (dF_k/d eps)(d eps/dx)
+    of the amplitude-dependent regularisation (``deps`` (nn, 2H), zero where eps is fixed)
+    when E was computed (``aft_eval(..., want_slope=True)``).
+    """
+    nn = free.shape[0]
+    H = (G.shape[1] - 1) // 2
+    B = 2 * H
+    slope = E.shape[1] == H + 1        # E computed (exact Newton), else eps held
+    work = _band_frame(ke, free, mdiag, B)
+    d = 2 * B
+    for i in range(nn):
+        if free[i] == 0.0:
+            continue
+        base = i * B
+        for k in range(1, H + 1):
+            for l in range(1, H + 1):
+                m = k - l
+                gm = G[i, m] if m >= 0 else np.conj(G[i, -m])
+                gp = G[i, k + l]
+                lw = l * omega
+                dfa = 1j * lw * (gm - gp)
+                dfb = -lw * (gm + gp)
+                ra = k - 1
+                ri = H + k - 1
+                ca = l - 1
+                cb = H + l - 1
+                work[d + ra - ca, base + ca] -= dfa.real
+                work[d + ra - cb, base + cb] -= dfb.real
+                work[d + ri - ca, base + ca] -= dfa.imag
+                work[d + ri - cb, base + cb] -= dfb.imag
+                if slope:
+                    ek = E[i, k]
+                    work[d + ra - ca, base + ca] -= ek.real * deps[i, ca]
+                    work[d + ra - cb, base + cb] -= ek.real * deps[i, cb]
+                    work[d + ri - ca, base + ca] -= ek.imag * deps[i, ca]
+                    work[d + ri - cb, base + cb] -= ek.imag * deps[i, cb]
+    return work
+
+
+@njit(cache=True, error_model="numpy")
+def _df_kappa(r2, omega, p, rop, delta2, gain, kink):
+    """Scalar version of :func:`aotdrag.dynamics.harmonic._df_kappa`."""
+    x = omega * omega * (r2 + delta2)
+    q = x - rop * rop
+    e = kink * rop * rop
+    root = np.sqrt(q * q + e * e)
+    sp = 0.5 * (q + root)
+    dsp = 0.5 * (1.0 + q / (root if root > 0 else 1.0))
+    c = gain * p * omega
+    ssp = np.sqrt(sp)
+    kappa = c * ssp / x
+    first = 0.5 * dsp / ssp / x if ssp > 0 else 0.0
+    return kappa, c * (first - ssp / (x * x)) * omega * omega
+
+
+@njit(cache=True, error_model="numpy")
+def df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, want_jac):
+    """Residual (and, if asked, the ``dgbsv`` Newton matrix, kl = ku = 2) of the describing
+    function, unknowns (Re U_i, Im U_i) node-major: (K - omega^2 M) U + i kappa(|U|) U
+    + i F at the tool (:func:`aotdrag.dynamics.harmonic.describing_function`)."""
+    nn = free.shape[0]
+    r = np.empty(2 * nn)
+    md2 = np.empty((nn, 2))
+    for i in range(nn):
+        md2[i, 0] = mdiag[i]
+        md2[i, 1] = mdiag[i]
+    work = _band_frame(ke, free, md2, 2) if want_jac else np.zeros((1, 1)).T
+    for i in range(nn):
+        a = x[2 * i]
+        b = x[2 * i + 1]
+        if free[i] == 0.0:
+            r[2 * i] = a
+            r[2 * i + 1] = b
+            continue
+        ka = mdiag[i] * a
+        kb = mdiag[i] * b
+        if i > 0:
+            ka += ke[i - 1] * (a - x[2 * i - 2])
+            kb += ke[i - 1] * (b - x[2 * i - 1])
+        if i < nn - 1:
+            ka += ke[i] * (a - x[2 * i + 2])
+            kb += ke[i] * (b - x[2 * i + 3])
+        kap, dk = _df_kappa(a * a + b * b, omega, p[i], rop, delta2, gain, kink)
+        r[2 * i] = ka - kap * b
+        r[2 * i + 1] = kb + kap * a + (force if i == node else 0.0)
+        if want_jac:
+            c0 = 2 * i
+            # block rows (Re, Im) x cols (Re, Im) at ab[4 + row - col, col]
+            work[4, c0] += -dk * 2 * a * b
+            work[3, c0 + 1] += -kap - dk * 2 * b * b
+            work[5, c0] += kap + dk * 2 * a * a
+            work[4, c0 + 1] += dk * 2 * a * b
+    return r, work
+
+
+@njit(cache=True, error_model="numpy")
+def gbsv(work, kl, ku, rhs):
+    """Solve the banded system in ``dgbsv`` storage (``work`` (2kl+ku+1, N), Fortran order,
+    A[i, j] at work[kl + ku + i - j, j]; overwritten by its LU factors) for ``rhs``.
+
+    LAPACK's dgbtf2/dgbtrs algorithm (partial pivoting by rows, the same pivot choice) in
+    plain loops: at these bandwidths (2..10) LAPACK's per-column BLAS calls cost more than
+    the arithmetic. Returns (x, info), info = j+1 if the pivot of column j is zero."""
+    n = work.shape[1]
+    kv = kl + ku
+    ipiv = np.empty(n, np.int64)
+    info = 0
+    ju = 0
+    for j in range(n):
+        km = min(kl, n - 1 - j)
+        jp = 0
+        big = abs(work[kv, j])
+        for p in range(1, km + 1):
+            v = abs(work[kv + p, j])
+            if v > big:
+                big = v
+                jp = p
+        ipiv[j] = j + jp
+        if work[kv + jp, j] == 0.0:
+            if info == 0:
+                info = j + 1
+            continue
+        ju = max(ju, min(j + ku + jp, n - 1))
+        if jp != 0:
+            for c in range(j, ju + 1):
+                t = work[kv + j - c, c]
+                work[kv + j - c, c] = work[kv + j + jp - c, c]
+                work[kv + j + jp - c, c] = t
+        if km > 0:
+            rp = 1.0 / work[kv, j]
+            for p in range(1, km + 1):
+                work[kv + p, j] *= rp
+            for c in range(j + 1, ju + 1):
+                ajc = work[kv + j - c, c]
+                if ajc != 0.0:
+                    for p in range(1, km + 1):
+                        work[kv + j + p - c, c] -= work[kv + p, j] * ajc
+    x = rhs.copy()
+    if info != 0:
+        return x, info
+    for j in range(n - 1):
+        km = min(kl, n - 1 - j)
+        piv = ipiv[j]
+        if piv != j:
+            t = x[piv]
+            x[piv] = x[j]
+            x[j] = t
+        xj = x[j]
+        for p in range(1, km + 1):
+            x[j + p] -= work[kv + p, j] * xj
+    for j in range(n - 1, -1, -1):
+        xj = x[j] / work[kv, j]
+        x[j] = xj
+        for i in range(max(0, j - kv), j):
+            x[i] -= work[kv + i - j, j] * xj
+    return x, info
+
+
+@njit(cache=True, error_model="numpy")
+def df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag):
+    """Newton matrix of the describing function as 2x2 diagonal blocks D (nn, 2, 2) and
+    the scalar off-diagonal coupling c (nn-1): row i reads c_(i-1) x_(i-1) + D_i x_i +
+    c_i x_(i+1) (the same matrix :func:`df_eval` stores in band form)."""
+    nn = free.shape[0]
+    D = np.zeros((nn, 2, 2))
+    c = np.empty(nn - 1)
+    for e in range(nn - 1):
+        c[e] = -ke[e] * free[e] * free[e + 1]
+    for i in range(nn):
+        if free[i] == 0.0:
+            D[i, 0, 0] = 1.0
+            D[i, 1, 1] = 1.0
+            continue
+        kd = mdiag[i]
+        if i > 0:
+            kd += ke[i - 1]
+        if i < nn - 1:
+            kd += ke[i]
+        a = x[2 * i]
+        b = x[2 * i + 1]
+        kap, dk = _df_kappa(a * a + b * b, omega, p[i], rop, delta2, gain, kink)
+        D[i, 0, 0] = kd - dk * 2 * a * b
+        D[i, 0, 1] = -kap - dk * 2 * b * b
+        D[i, 1, 0] = kap + dk * 2 * a * a
+        D[i, 1, 1] = kd + dk * 2 * a * b
+    return D, c
+
+
+@njit(cache=True, error_model="numpy")
+def block_thomas2(D, c, rhs):
+    """Solve the block-tridiagonal system of :func:`df_blocks` by block LU without
+    pivoting between blocks (2x2 inverses in closed form), O(n). Returns (x, ok): ok is
+    False when a pivot block is singular or the residual exceeds 1e-9 of the right-hand
+    side (a near-singular Schur complement, e.g. on an undamped stretch): then the caller
+    solves with partial pivoting (:func:`gbsv`)."""
+    nn = D.shape[0]
+    Si = np.empty((nn, 2, 2))
+    y = np.empty((nn, 2))
+    s00, s01, s10, s11 = D[0, 0, 0], D[0, 0, 1], D[0, 1, 0], D[0, 1, 1]
+    y0, y1 = rhs[0], rhs[1]
+    for i in range(nn):
+        if i > 0:
+            cc = c[i - 1]
+            p00, p01, p10, p11 = Si[i - 1, 0, 0], Si[i - 1, 0, 1], Si[i - 1, 1, 0], Si[i - 1, 1, 1]
+            s00 = D[i, 0, 0] - cc * cc * p00
+            s01 = D[i, 0, 1] - cc * cc * p01
+            s10 = D[i, 1, 0] - cc * cc * p10
+            s11 = D[i, 1, 1] - cc * cc * p11
+            ya, yb = y[i - 1, 0], y[i - 1, 1]
+            y0 = rhs[2 * i] - cc * (p00 * ya + p01 * yb)
+            y1 = rhs[2 * i + 1] - cc * (p10 * ya + p11 * yb)
+        det = s00 * s11 - s01 * s10
+        if det == 0.0 or not np.isfinite(det):
+            return rhs.copy(), False
+        idet = 1.0 / det
+        Si[i, 0, 0] = s11 * idet
+        Si[i, 0, 1] = -s01 * idet
+        Si[i, 1, 0] = -s10 * idet
+        Si[i, 1, 1] = s00 * idet
+        y[i, 0] = y0
+        y[i, 1] = y1
+    x = np.empty(2 * nn)
+    for i in range(nn - 1, -1, -1):
+        ya, yb = y[i, 0], y[i, 1]
+        if i < nn - 1:
+            ya -= c[i] * x[2 * i + 2]
+            yb -= c[i] * x[2 * i + 3]
+        x[2 * i] = Si[i, 0, 0] * ya + Si[i, 0, 1] * yb
+        x[2 * i + 1] = Si[i, 1, 0] * ya + Si[i, 1, 1] * yb
+    # residual check
+    big = 0.0
+    res = 0.0
+    for i in range(nn):
+        for p in range(2):
+            v = D[i, p, 0] * x[2 * i] + D[i, p, 1] * x[2 * i + 1] - rhs[2 * i + p]
+            if i > 0:
+                v += c[i - 1] * x[2 * i - 2 + p]
+            if i < nn - 1:
+                v += c[i] * x[2 * i + 2 + p]
+            res = max(res, abs(v))
+            big = max(big, abs(rhs[2 * i + p]))
+    return x, bool(res <= 1e-9 * big)
+
+
+@njit(cache=True, error_model="numpy")
+def _norm(r):
+    s = 0.0
+    for v in r:
+        s += v * v
+    return np.sqrt(s)
+
+
+@njit(cache=True, error_model="numpy")
+def df_newton(x0, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, scale,
+              tol, max_iter, r_tol):
+    """:func:`aotdrag.dynamics.harmonic_base._newton` for the describing function, compiled
+    whole (the same damped Newton, backtracking and stopping rule; the block Thomas solve
+    with the pivoting band LU as fallback). Returns (x, iterations, converged, ||r||)."""
+    x = x0.copy()
+    r = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, False)[0]
+    nr = _norm(r)
+    for it in range(1, max_iter + 1):
+        D, c = df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag)
+        dx, ok = block_thomas2(D, c, -r)
+        if not ok:
+            work = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node,
+                           force, True)[1]
+            dx, info = gbsv(work, 2, 2, -r)
+            if info != 0:
+                return x, it, False, nr
+        if not np.all(np.isfinite(dx)):
+            return x, it, False, nr
+        step = 1.0
+        while True:
+            xt = x + step * dx
+            rt = df_eval(xt, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force,
+                         False)[0]
+            nt = _norm(rt)
+            if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
+                break
+            step *= 0.5
+        x = xt
+        r = rt
+        nr = nt
+        if np.max(np.abs(dx)) <= tol * scale and nr <= r_tol:
+            return x, it, True, nr
+    return x, max_iter, False, nr
+
+
+@njit(cache=True, error_model="numpy")
+def _invert(M, out):
+    """out = inverse of the small dense M (Gauss-Jordan, partial pivoting; M destroyed).
+    False if a pivot vanishes."""
+    n = M.shape[0]
+    for p in range(n):
+        for q in range(n):
+            out[p, q] = 1.0 if p == q else 0.0
+    for col in range(n):
+        piv = col
+        big = abs(M[col, col])
+        for r in range(col + 1, n):
+            if abs(M[r, col]) > big:
+                big = abs(M[r, col])
+                piv = r
+        if big == 0.0 or not np.isfinite(big):
+            return False
+        if piv != col:
+            for q in range(n):
+                t = M[col, q]
+                M[col, q] = M[piv, q]
+                M[piv, q] = t
+                t = out[col, q]
+                out[col, q] = out[piv, q]
+                out[piv, q] = t
+        ip = 1.0 / M[col, col]
+        for q in range(n):
+            M[col, q] *= ip
+            out[col, q] *= ip
+        for r in range(n):
+            if r != col:
+                f = M[r, col]
+                if f != 0.0:
+                    for q in range(n):
+                        M[r, q] -= f * M[col, q]
+                        out[r, q] -= f * out[col, q]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def block_thomas(work, B, rhs):
+    """Solve the Newton system held in ``dgbsv`` storage (kl = ku = B, :func:`aft_band`)
+    by block LU over the nodes: B x B diagonal blocks, off-diagonal blocks c I (the
+    stiffness coupling), no pivoting between blocks (partial pivoting inside each block's
+    inverse). O(n B^3) and no per-column overhead. Returns (x, ok); ok is False when a
+    Schur complement is singular or the residual exceeds 1e-9 of the right-hand side
+    (then solve with :func:`gbsv`)."""
+    N = work.shape[1]
+    nn = N // B
+    d = 2 * B
+    Sinv = np.empty((nn, B, B))
+    y = np.empty((nn, B))
+    M = np.empty((B, B))
+    for i in range(nn):
+        base = i * B
+        for p in range(B):
+            for q in range(B):
+                M[p, q] = work[d + p - q, base + q]
+            y[i, p] = rhs[base + p]
+        if i > 0:
+            cc = work[d - B, base]              # coupling of node i-1 to node i
+            c2 = cc * cc
+            for p in range(B):
+                acc = 0.0
+                for q in range(B):
+                    M[p, q] -= c2 * Sinv[i - 1, p, q]
+                    acc += Sinv[i - 1, p, q] * y[i - 1, q]
+                y[i, p] -= cc * acc
+        if not _invert(M, Sinv[i]):
+            return rhs.copy(), False
+    x = np.empty(N)
+    t = np.empty(B)
+    for i in range(nn - 1, -1, -1):
+        base = i * B
+        for p in range(B):
+            t[p] = y[i, p]
+        if i < nn - 1:
+            cc = work[d - B, base + B]
+            for p in range(B):
+                t[p] -= cc * x[base + B + p]
+        for p in range(B):
+            acc = 0.0
+            for q in range(B):
+                acc += Sinv[i, p, q] * t[q]
+            x[base + p] = acc
+    res = 0.0
+    big = 0.0
+    for j in range(N):
+        big = max(big, abs(rhs[j]))
+    for i in range(N):
+        v = -rhs[i]
+        for j in range(max(0, i - B), min(N, i + B + 1)):
+            v += work[d + i - j, j] * x[j]
+        res = max(res, abs(v))
+    return x, bool(np.isfinite(res) and res <= 1e-9 * big)
+
+
+@njit(cache=True, error_model="numpy")
+def amplitudes(a, b, omega, ct, st):
+    """Half the peak-to-peak of u = Re sum U_k e^(ik theta) and of its velocity on the
+    level-0 grid of :func:`dft_tables` (nt samples), per node: the envelope (m) and the
+    velocity amplitude (m/s) that ``harmonic_aft.time_history`` + max/min give."""
+    nn, H = a.shape
+    nt = ct.shape[2]
+    env = np.empty(nn)
+    vel = np.empty(nn)
+    u = np.empty(nt)
+    v = np.empty(nt)
+    for i in range(nn):
+        for j in range(nt):
+            u[j] = 0.0
+            v[j] = 0.0
+        for k in range(H):
+            ak = a[i, k]
+            bk = b[i, k]
+            wk = omega * (k + 1)
+            cr = ct[0, k + 1]
+            sn = st[0, k + 1]
+            for j in range(nt):
+                u[j] += ak * cr[j] - bk * sn[j]
+                v[j] -= wk * (ak * sn[j] + bk * cr[j])
+        umin = u[0]
+        umax = u[0]
+        vmin = v[0]
+        vmax = v[0]
+        for j in range(1, nt):
+            umin = min(umin, u[j])
+            umax = max(umax, u[j])
+            vmin = min(vmin, v[j])
+            vmax = max(vmax, v[j])
+        env[i] = 0.5 * (umax - umin)
+        vel[i] = 0.5 * (vmax - vmin)
+    return env, vel
