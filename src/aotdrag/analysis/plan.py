@@ -10,6 +10,7 @@ case study and, on request, the dynamic comparison.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +30,12 @@ OPERATION_ORDER = ("trip_out", "trip_in", "rotate_off_bottom", "slide", "drill_r
 #: Points of the broomstick sweep and of the slide-with-AOT sweep (cost: one march each).
 BROOMSTICK_POINTS = 60
 AOT_SWEEP_POINTS = 24
+#: AOT models of the dynamic comparison's model table, ``(kind, options)``: the paper's
+#: averaged model and the frequency-domain model with one and three harmonics (H = 3 costs
+#: ~4 s on the case study against minutes for the dynamics). The case's own model is added
+#: when it is none of these.
+COMPARED_MODELS = (("averaged", {}), ("harmonic", {"harmonics": 1}),
+                   ("harmonic", {"harmonics": 3}))
 
 
 @dataclass
@@ -66,6 +73,7 @@ class Plan:
     field_states: Any = None
     case_study: CaseStudy | None = None
     dynamic: Any = None
+    aot_models: list | None = None
     notes: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
 
@@ -285,9 +293,111 @@ def build(case, *, include_dynamic=False, case_study=None, fig11_step=10.0,
             from . import validation
             plan.dynamic = _optional(plan, "dynamic comparison",
                                      lambda: validation.compare_depth(case))
+            if plan.dynamic is not None:
+                say("AOT models against the dynamics")
+                plan.aot_models = _optional(plan, "AOT models against the dynamics",
+                                            lambda: compare_models(case, plan.dynamic))
+                plan.warnings += _model_row_warnings(plan.aot_models or [])
     plan.warnings = _dedupe(_model_warnings(res) + plan.warnings + derived_warnings(plan))
     plan.timings["total_s"] = time.perf_counter() - t0
     return plan
+
+
+def model_key(kind, options=None):
+    """What tells two AOT models apart in the comparison: the kind, and for ``harmonic``
+    the number of harmonics (default 1)."""
+    options = options or {}
+    return (kind, int(options.get("harmonics") or 1) if kind == "harmonic" else None)
+
+
+def model_label(kind, options=None) -> str:
+    """Name of an AOT model in the report: its kind, with H for several harmonics."""
+    k, h = model_key(kind, options)
+    return f"{k} (H = {h})" if h and h > 1 else k
+
+
+def dynamic_reference(row: dict) -> tuple[float, float]:
+    """The coupled dynamics' (hookload gain, wall time) of a compare_depth row: the
+    mean-field fixed point when it ran, else the T&D with the dynamic μ_effective (the
+    numbers ``aotdrag dynamic --json`` reports as ``dynamic``)."""
+    if row.get("coupled_iterations", 0) > 0:
+        return row["gain_dynamic_coupled_N"], row["time_dynamic_coupled_s"]
+    return row["gain_dynamic_tnd_N"], row["time_dynamic_s"]
+
+
+def _timed(case, bit_depth):
+    """model.run and its wall time: the second of two runs (warm mesh cache and compiled
+    kernels), best of three when a run is short."""
+    res = model.run(case, bit_depth=bit_depth)
+    best = math.inf
+    for _ in range(3):
+        t = time.perf_counter()
+        res = model.run(case, bit_depth=bit_depth)
+        best = min(best, time.perf_counter() - t)
+        if best > 0.5:
+            break
+    return res, best
+
+
+def _model_row(label, kind, own, res, seconds, gain_dyn):
+    gain = res.with_aot.hookload - res.base.hookload
+    tool = next((a for a in res.aot if a.active), None)
+    return {"model": label, "kind": kind, "case_model": own,
+            "hookload_N": res.with_aot.hookload, "gain_N": gain,
+            "diff_N": gain - gain_dyn,
+            "diff_pct": 100.0 * (gain - gain_dyn) / gain_dyn if gain_dyn else math.nan,
+            "u_max_m": None if tool is None else tool.u_max_m,
+            "length_m": None if tool is None else tool.length_m, "time_s": seconds,
+            "warnings": [w.code for w in res.warnings]}
+
+
+def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
+    """The AOT models against the coupled axial dynamics at the comparison's bit depth:
+    one row per model of ``models`` (``(kind, options)``; the case's own model added when
+    missing), then the dynamics' row.
+
+    Each row: ``model`` (label: kind, and H for several harmonics), ``kind``,
+    ``case_model`` (True for the case's own AOT model), ``hookload_N`` with the AOT,
+    ``gain_N`` (with minus without AOT), ``diff_N`` and ``diff_pct`` (gain minus the
+    coupled dynamics' gain, N and % of it), ``u_max_m`` and ``length_m`` (first active
+    tool; the dynamics' from its first run), ``time_s`` (model.run, warm; the dynamics:
+    no-AOT T&D plus every dynamic run) and ``warnings`` (the model's codes). The case's
+    own model is ``comparison.averaged``, the run the comparison made.
+    """
+    row = comparison.row
+    gain_dyn, t_dyn = dynamic_reference(row)
+    own_key = model_key(case.aot_model, case.aot_options)
+    wanted = [(kind, dict(opts)) for kind, opts in models]
+    if own_key not in [model_key(k, o) for k, o in wanted]:
+        wanted.append((case.aot_model, dict(case.aot_options or {})))
+    out = []
+    for kind, opts in wanted:
+        key = model_key(kind, opts)
+        if key == own_key:
+            res, seconds = comparison.averaged, row["time_averaged_s"]
+        else:
+            options = {k: v for k, v in (case.aot_options or {}).items() if k != "harmonics"}
+            res, seconds = _timed(case.replace(aot_model=kind, aot_options={**options,
+                                                                            **opts}),
+                                  comparison.bit_depth)
+        if res.with_aot is None:
+            continue
+        out.append(_model_row(model_label(kind, opts), kind, key == own_key, res, seconds,
+                              gain_dyn))
+    out.append({"model": "coupled axial dynamics", "kind": "dynamic", "case_model": False,
+                "hookload_N": row["hookload_static_N"] + gain_dyn, "gain_N": gain_dyn,
+                "diff_N": 0.0, "diff_pct": 0.0, "u_max_m": row["u_max_dynamic_m"],
+                "length_m": row["L_dynamic_m"], "time_s": t_dyn,
+                "warnings": [] if row["converged"] else ["not_converged"]})
+    return out
+
+
+def _model_row_warnings(rows) -> list:
+    """The compared models' warnings that bear on the table (non-convergence), named by
+    model; the case's own model's are the plan's own already."""
+    return [_warning(code, None, f"dynamic comparison, {r['model']} model: {code.replace('_', ' ')}")
+            for r in rows if not r["case_model"] and r["kind"] != "dynamic"
+            for code in r["warnings"] if code == "not_converged"]
 
 
 def _limits(case):
@@ -316,8 +426,12 @@ __all__ = [
     "aot_sweep",
     "broomstick_depths",
     "build",
+    "compare_models",
     "derived_warnings",
+    "dynamic_reference",
     "every_operation",
     "is_case_study",
+    "model_key",
+    "model_label",
     "operation_variant",
 ]

@@ -34,6 +34,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..analysis.plan import is_case_study
+from ..io import dumps as _dumps
 from . import tables as T
 from .render import CSS, pdf_engine, write_pdf
 from .tables import aot_table, results_table
@@ -393,26 +394,41 @@ def _case_study_section(d: _Doc, plan):
 
 def _dynamic_section(d: _Doc, plan):
     from .. import plots
+    from ..analysis.plan import model_label
     comp = plan.dynamic
     if comp is None:
         return
-    d.h("Dynamic model vs averaged model", "dynamic")
-    d.p("The averaged model (Eq. 5-11, the T&D with μ̄(x)) against the 1D axial dynamics "
-        "(Eq. 3) at the case's bit depth (docs/dynamics-string.md).")
+    own = model_label(plan.case.aot_model, plan.case.aot_options)
+    d.h(f"Dynamic model vs the {own} model", "dynamic")
+    d.p(f"The case's AOT model ({own}: the T&D with its μ̄(x)) against the 1D axial "
+        "dynamics (Eq. 3) coupled to the T&D at the case's bit depth "
+        "(docs/dynamics-string.md).")
     row = getattr(comp, "row", None)
     if isinstance(row, dict):
-        d.table(T._dynamic_rows(row), "dynamic_compare", "Dynamic vs averaged",
-                csv_frame=pd.DataFrame([row]))
-    models = getattr(comp, "models", None)
-    if models is not None and len(models):
-        frame = pd.DataFrame(models)
-        d.table(frame, "aot_models", "AOT models against the dynamics (averaged, harmonic, ...)",
-                wide=True)
+        d.table(T._dynamic_rows(row, own), "dynamic_compare",
+                f"Dynamic vs {own} (the case's model)", csv_frame=pd.DataFrame([row]))
+    models = plan.aot_models
+    if models:
+        d.p("Every AOT model at the same bit depth against the coupled axial dynamics: the "
+            "paper's averaged model (Eq. 5-11) and the frequency-domain (harmonic) model "
+            "with one and with three harmonics; the case's own model is marked. Run times "
+            "of the models are model.run on a warm mesh; of the dynamics, every dynamic run "
+            "of the coupling.")
+        d.table(T.models_table(models, "si"), "aot_models",
+                "AOT models against the coupled dynamics (SI units)",
+                csv_frame=pd.DataFrame(models).assign(
+                    warnings=lambda f: f["warnings"].map(";".join)), wide=True)
+        d.table(T.models_table(models, "field"), "aot_models_field",
+                "AOT models against the coupled dynamics (field units)", wide=True)
+    if isinstance(row, dict):
+        (d.tmp / "dynamic_compare.json").write_text(_dumps(
+            {"case": plan.case.name, "aot_model": own, "bit_depth_m": comp.bit_depth,
+             "row": row, "models": models or []}, indent=1), encoding="utf-8")
     try:
         d.figure(plots.dynamic_tension(comp), "dynamic_tension",
-                 "Tension along the string: no AOT, averaged model and dynamics")
+                 f"Tension along the string: no AOT, {own} model and dynamics")
         d.figure(plots.dynamic_envelope(comp), "dynamic_envelope",
-                 "Vibration amplitude of the dynamics against U(x) of Eq. 6")
+                 f"Vibration amplitude of the dynamics against U(x) of the {own} model")
     except (AttributeError, KeyError, TypeError) as exc:  # a partial comparison object
         d.p(f"The dynamic figures could not be drawn: {exc}")
 

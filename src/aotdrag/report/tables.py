@@ -277,36 +277,43 @@ def _band_excerpt(bw):
 
 
 _DYN_ROWS = [("hookload without AOT (static)", "hookload_static_N", "force"),
-             ("hookload, averaged model", "hookload_averaged_N", "force"),
+             ("hookload, {m}", "hookload_averaged_N", "force"),
              ("hookload, dynamics (frozen f_n)", "hookload_dynamic_N", "force"),
              ("hookload, T&D with the dynamic μ_effective", "hookload_dynamic_tnd_N", "force"),
-             ("hookload gain, averaged", "gain_averaged_N", "force"),
+             ("hookload, coupled dynamics", "hookload_dynamic_coupled_N", "force"),
+             ("hookload gain, {m}", "gain_averaged_N", "force"),
              ("hookload gain, dynamics", "gain_dynamic_N", "force"),
-             ("hookload gain, averaged first order (frozen f_n)",
+             ("hookload gain, {m}, first order (frozen f_n)",
               "gain_averaged_first_order_N", "force"),
              ("hookload gain, T&D with the dynamic μ_effective", "gain_dynamic_tnd_N",
               "force"),
-             ("averaged − dynamic gain [% of dynamic]", "diff_pct", None),
+             ("hookload gain, coupled dynamics", "gain_dynamic_coupled_N", "force"),
+             ("{m} − dynamic gain [% of dynamic]", "diff_pct", None),
              ("first order − dynamic gain [%]", "diff_first_order_pct", None),
-             ("averaged − dynamic T&D gain [%]", "diff_tnd_pct", None),
-             ("WOB, averaged", "wob_averaged_N", "force"),
+             ("{m} − dynamic T&D gain [%]", "diff_tnd_pct", None),
+             ("{m} − coupled dynamics gain [%]", "diff_coupled_pct", None),
+             ("WOB, {m}", "wob_averaged_N", "force"),
              ("WOB, dynamics", "wob_dynamic_N", "force"),
-             ("L, Eq. 9-11", "L_analytic_m", "length"),
+             ("L, {m}", "L_analytic_m", "length"),
              ("L, dynamics", "L_dynamic_m", "length"),
-             ("u_max, Eq. 9-11 [mm]", "u_max_analytic_m", "mm"),
+             ("u_max, {m} [mm]", "u_max_analytic_m", "mm"),
              ("u_max, dynamics [mm]", "u_max_dynamic_m", "mm"),
              ("periods simulated", "periods", None),
+             ("coupling iterations of the dynamics", "coupled_iterations", None),
              ("converged", "converged", None),
-             ("wall time, averaged [s]", "time_averaged_s", None),
+             ("wall time, {m} [s]", "time_averaged_s", None),
              ("wall time, dynamics [s]", "time_dynamic_s", None),
-             ("time ratio dynamic / averaged", "time_ratio", None)]
+             ("time ratio dynamic / {m}", "time_ratio", None)]
 
 
-def _dynamic_rows(row: dict) -> pd.DataFrame:
+def _dynamic_rows(row: dict, model="averaged") -> pd.DataFrame:
+    """The compare_depth ``row`` as (quantity, SI, field) rows; ``model`` names the case's
+    AOT model, the one the row's "averaged" columns hold (the case's own, whatever it is)."""
     out = []
     for label, key, kind in _DYN_ROWS:
         if key not in row:
             continue
+        label = label.format(m=f"{model} model (the case's)")
         v = row[key]
         if kind in ("force", "length"):
             out.append((label, _q(v, kind, "si"), _q(v, kind, "field")))
@@ -314,9 +321,35 @@ def _dynamic_rows(row: dict) -> pd.DataFrame:
             out.append((label, _f(None if v is None else 1e3 * v, 3), ""))
         elif isinstance(v, (bool, np.bool_, str)):
             out.append((label, str(v), ""))
+        elif isinstance(v, (int, np.integer)):
+            out.append((label, str(int(v)), ""))
         else:
             out.append((label, _f(v, 2), ""))
     return pd.DataFrame(out, columns=["quantity", "SI", "field"])
+
+
+def models_table(rows, units="si") -> pd.DataFrame:
+    """The AOT models against the coupled dynamics (:func:`aotdrag.analysis.plan.
+    compare_models`): one row per model, named by model, the case's own marked; hookload
+    gain, its difference to the coupled dynamics' gain (force and %), u_max, L and the run
+    time."""
+    lab_f, lab_l = from_si(1.0, "force", units)[1], from_si(1.0, "length", units)[1]
+    out = []
+    for r in rows:
+        dyn = r["kind"] == "dynamic"
+        out.append({
+            "model": r["model"] + (" (reference)" if dyn else ""),
+            "case's model": "yes" if r["case_model"] else "",
+            f"hookload gain [{lab_f}]": _f(from_si(r["gain_N"], "force", units)[0]),
+            f"− coupled dynamics [{lab_f}]": "—" if dyn else
+            _f(from_si(r["diff_N"], "force", units)[0]),
+            "− coupled dynamics [%]": "—" if dyn else _f(r["diff_pct"], 1),
+            "u_max [mm]": _f(None if r["u_max_m"] is None else 1e3 * r["u_max_m"], 3),
+            f"L [{lab_l}]": _f(None if r["length_m"] is None else
+                               from_si(r["length_m"], "length", units)[0], 1),
+            "run time [s]": _f(r["time_s"], 3),
+            "warnings": ", ".join(c.replace("_", " ") for c in r["warnings"]) or "—"})
+    return pd.DataFrame(out)
 
 
 
