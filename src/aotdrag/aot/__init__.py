@@ -1,5 +1,6 @@
 """Axial oscillation tools (the paper's Eq. 5, 6, 9-11 and literature alternatives):
-:mod:`.influence` (L, u_max, U(x), zones), :mod:`.constants` (alpha, beta, a, b),
+:mod:`.influence` (L, u_max, U(x), zones), :mod:`.elements` (mu_bar per element, Eq. 5
+integrated along it), :mod:`.constants` (alpha, beta, a, b),
 :mod:`.literature`, :mod:`.checks`."""
 
 from .checks import (
@@ -11,6 +12,11 @@ from .constants import (
     continuity_jumps,
     load_constants,
     resolve_constants,
+)
+from .elements import (
+    element_mean,
+    mu_bar_elements,
+    zone_breakpoints,
 )
 from .influence import (
     CONVEX_EXPONENT,
@@ -56,6 +62,7 @@ __all__ = [
     "continuity_constants",
     "continuity_jumps",
     "displacement_profile",
+    "element_mean",
     "eq11",
     "force_length",
     "influence",
@@ -64,6 +71,7 @@ __all__ = [
     "influence_quasi_static",
     "influence_wave",
     "load_constants",
+    "mu_bar_elements",
     "mu_bar_profile",
     "newman_zone",
     "regime",
@@ -74,4 +82,5 @@ __all__ = [
     "wave_length",
     "wicks_influence",
     "wicks_length",
+    "zone_breakpoints",
 ]
