@@ -20,6 +20,8 @@ length.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .. import friction
@@ -73,13 +75,21 @@ def _graded(t, left, right):
     """Map of the Gauss points t in [0, 1] of each piece, and its Jacobian: x = lo + l g(t)
     with g(t) = t^2 at a square-root onset on the left (t^2 makes sqrt(x - lo) smooth), 1 -
     (1 - t)^2 on the right, the smoothstep 3t^2 - 2t^3 at both ends, t elsewhere."""
-    t = t[None, :]
-    left, right = left[:, None], right[:, None]
-    g = np.where(left & right, t * t * (3 - 2 * t), np.where(
-        left, t * t, np.where(right, 1 - (1 - t) ** 2, t)))
-    dg = np.where(left & right, 6 * t * (1 - t), np.where(
-        left, 2 * t, np.where(right, 2 * (1 - t), np.ones_like(t))))
+    g = np.broadcast_to(t, (left.size, t.size)).copy()
+    dg = np.ones_like(g)
+    for rows, gt, dgt in ((left & ~right, t * t, 2 * t),
+                          (right & ~left, 1 - (1 - t) ** 2, 2 * (1 - t)),
+                          (left & right, t * t * (3 - 2 * t), 6 * t * (1 - t))):
+        if rows.any():
+            g[rows], dg[rows] = gt, dgt
     return g, dg
+
+
+@functools.cache
+def _gauss(points):
+    """Gauss-Legendre points and weights on [0, 1]."""
+    xi, wi = np.polynomial.legendre.leggauss(int(points))
+    return 0.5 * (xi + 1.0), 0.5 * wi
 
 
 def element_mean(md, zones, law, outside, shape="linear", points=None, breaks=(),
@@ -130,8 +140,7 @@ def element_mean(md, zones, law, outside, shape="linear", points=None, breaks=()
     out_len = np.where(inside, 0.0, length)
     total += np.bincount(elem, weights=out_len * outside[elem], minlength=n)
     if inside.any():
-        xi, wi = np.polynomial.legendre.leggauss(int(points))
-        t, w = 0.5 * (xi + 1.0), 0.5 * wi
+        t, w = _gauss(int(points))
         lo_in, l_in, e_in = lo[inside], length[inside], elem[inside]
         g, dg = _graded(t, np.isin(lo_in, onsets), np.isin(hi[inside], onsets))
         x = (lo_in[:, None] + l_in[:, None] * g).ravel()
