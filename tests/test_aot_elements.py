@@ -186,3 +186,22 @@ def test_model_run_uses_the_element_integral():
     want = aot.mu_bar_elements(mesh.md, op.axial_speed, mesh.mu_s, mesh.mu_d, mesh.v0, zones,
                                outside=mu0)
     np.testing.assert_allclose(res.with_aot.mu_axial, want, rtol=1e-12, atol=1e-15)
+
+
+def test_moving_fraction_is_the_length_beyond_the_edge_and_continuous():
+    """The fraction of an element where the linear nodal amplitude exceeds the edge: exact
+    against a fine sampling on generated profiles, and continuous as the edge moves (the
+    frequency-domain model at rest weights Eq. 5 and the impending mu_s by it)."""
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        a = np.abs(np.cumsum(rng.normal(0, 1, 40)))
+        thr = rng.uniform(a.min(), a.max())
+        got = aot.moving_fraction(a, thr)
+        s = np.linspace(0, 1, 20001)[:, None]
+        fine = ((1 - s) * a[None, :-1] + s * a[None, 1:]) > thr
+        np.testing.assert_allclose(got, fine.mean(axis=0), atol=1e-4)
+        # continuity: a tiny move of the edge moves the fractions by a tiny amount
+        d = aot.moving_fraction(a, thr * (1 + 1e-9)) - got
+        assert np.abs(d).max() < 1e-6
+    assert aot.moving_fraction(np.array([0.0, 1.0, 1.0, 0.0]), 0.5).tolist() == \
+        [0.5, 1.0, 0.5]

@@ -15,6 +15,7 @@ from .constants import (
 )
 from .elements import (
     element_mean,
+    moving_fraction,
     mu_bar_elements,
     zone_breakpoints,
 )
@@ -71,6 +72,7 @@ __all__ = [
     "influence_quasi_static",
     "influence_wave",
     "load_constants",
+    "moving_fraction",
     "mu_bar_elements",
     "mu_bar_profile",
     "newman_zone",

@@ -29,7 +29,7 @@ from ..errors import InputError
 from .checks import _array
 from .influence import CONVEX_EXPONENT, PROFILES, _as_zone, velocity_amplitude
 
-__all__ = ["element_mean", "mu_bar_elements", "zone_breakpoints"]
+__all__ = ["element_mean", "moving_fraction", "mu_bar_elements", "zone_breakpoints"]
 
 #: Gauss-Legendre points per smooth piece (1: the mid-point rule). Two: on the family wells
 #: the largest hookload-gain error at 2 m elements is 0.2 N against 3.8 N with one point and
@@ -189,3 +189,29 @@ def mu_bar_elements(md, axial_speed, mu_s_e, mu_d_e, v0_e, zones, shape="linear"
     tools = zone_breakpoints(zones, 0.0, shape)
     onsets = np.setdiff1d(zone_breakpoints(zones, v, shape), tools)
     return element_mean(md, zones, law, outside, shape, points, tools, onsets)
+
+
+def moving_fraction(amplitude_nodes, threshold):
+    """Fraction of each element's length where the nodal amplitude, linear along the
+    element, exceeds ``threshold``: 1 where both nodes exceed it, 0 where neither does,
+    else the length beyond the crossing. A string at rest takes Eq. 5 (mean friction 0)
+    where it moves and the impending mu_s where it does not; weighting the two by this
+    fraction, instead of switching a whole element at a node-mean threshold, keeps the T&D
+    continuous when the zone's edge crosses an element (the frequency-domain model's
+    amplitude has no compact support, so its edge is a threshold).
+
+    Parameters
+    ----------
+    amplitude_nodes : amplitude per node (n+1), any unit.
+    threshold : the amplitude of the edge, same unit (scalar).
+    """
+    a = _array(amplitude_nodes, "amplitude_nodes")
+    if a.ndim != 1 or a.size < 2:
+        raise InputError("need one amplitude per node (at least 2)", "amplitude_nodes")
+    a0, a1 = a[:-1], a[1:]
+    thr = float(threshold)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.clip((thr - a0) / (a1 - a0), 0.0, 1.0)     # crossing, from node 0
+    frac = np.where(a1 > a0, 1.0 - s, s)
+    both, neither = (a0 > thr) & (a1 > thr), (a0 <= thr) & (a1 <= thr)
+    return np.where(both, 1.0, np.where(neither, 0.0, frac))
