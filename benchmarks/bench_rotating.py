@@ -5,8 +5,8 @@ Run:  NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 PYTHONPATH=src .venv/bin/python
 
 Every well of ``tests/well_family.py:rotating_family`` (the family's generator, rotate on
 bottom at 40-160 rpm): hookload gain of each AOT model (averaged = the paper's Eq. 5-11 with
-the period average of the friction vector; harmonic = frequency-domain U(x), one harmonic;
-harmonic_h3 = three harmonics) against the coupled rotating dynamics
+the period average of the friction vector; harmonic = frequency-domain U(x), the default
+three harmonics; harmonic_h1 = one harmonic) against the coupled rotating dynamics
 (``analysis.validation.compare_depth``, mean-field fixed point: the reference), at the case's
 own mesh; ``--case-study RPM`` adds the paper's case study drilled rotating at RPM (its WOB
 and ROP; a few minutes: 5.5 km of 1 m elements). The reference and the models are the functions of ``bench_harmonic.py``.
@@ -43,8 +43,8 @@ from well_family import rotating_family
 
 #: the AOT models compared: column name -> (aot_model kind, options)
 MODELS = {"averaged": ("averaged", {}),
-          "harmonic": ("harmonic", {}),
-          "harmonic_h3": ("harmonic", {"harmonics": 3})}
+          "harmonic": ("harmonic", {}),                       # the default: H = 3
+          "harmonic_h1": ("harmonic", {"harmonics": 1})}
 
 
 def case_study(rpm: float) -> tuple[str, str]:

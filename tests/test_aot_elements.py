@@ -131,7 +131,8 @@ def _largest_jump(f, lo, hi, points=31):
     return fb - fa
 
 
-WELLS = family()
+# the paper's model (the default is the frequency-domain one): its zones are Eq. 9-11's
+WELLS = [(n, t + "aot_model: averaged\n") for n, t in family()]
 SCENARIOS = [(2, 0.0, True), (2, 150.0, True), (3, 0.0, True), (3, 0.0, False)]
 
 
@@ -177,9 +178,6 @@ def test_mesh_convergence_is_not_worse():
     assert worst[1, 1] < 2.0          # 2 m, the family's element: well below a newton
 
 
-@pytest.mark.xfail(strict=True, reason="model._zone_friction still evaluates mu_bar at "
-                   "element mid-points; the lead switches it to aot.mu_bar_elements "
-                   "(report helper's note) and removes this marker")
 def test_model_run_uses_the_element_integral():
     case = aotdrag.load_case(WELLS[2][1]).replace(operation={"rop": 0.0})
     res, mesh, op, zones, mu0 = _inputs(case)

@@ -106,6 +106,22 @@ def test_max_wob_agrees_with_run_and_aot_raises_it(kw, criterion):
     assert got["with"] >= got["without"] - 200.0
 
 
+def test_max_wob_with_the_default_aot_model():
+    """The root finder driving the default (frequency-domain) AOT model: at the limit
+    ``aotdrag.run`` shows the hookload criterion met, one tolerance below not, and the AOT
+    raises the limit."""
+    c = lateral(total_md=4500.0, hole="6.125", aot_from_bit=600.0, element=2.0,
+                aot_model="harmonic")
+    assert c.aot_model == "harmonic"
+    tol = 2e3
+    lim = L.max_wob(c, "hookload", tol=tol)
+    without = L.max_wob(c.without_aots(), "hookload", tol=tol)
+    assert lim.limited_by == "hookload" and lim.wob_N > without.wob_N + 2 * tol
+    lo, hi = lim.bracket_N
+    assert aotdrag.run(c.replace(operation={"wob": hi})).hookload <= 0
+    assert aotdrag.run(c.replace(operation={"wob": lo})).hookload > 0
+
+
 @pytest.mark.parametrize("kw", family(4))
 def test_weight_transfer_is_monotone_and_aot_holds_more_weight(kw):
     """Slide: the hookload falls as WOB rises, by at least the WOB added (the weight-transfer

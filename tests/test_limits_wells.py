@@ -24,8 +24,11 @@ SIZES = {"8.5": (8.5, 8.835, 5.0, 4.276, 6.625, 21.9, 6.75),
 def lateral_text(total_md=6500.0, kop=1500.0, build=3.0, hole="8.5", mu_open=0.30,
                  mu_cased=0.20, aot_from_bit=300.0, aot_active=True, wob_klbf=20.0,
                  mode="slide", limits="", force_klbf=20.0, freq=16.0, model="soft",
-                 element=1.0, name=None):
-    """YAML text of one lateral (see the module docstring); lengths m, build deg/30 m."""
+                 element=1.0, name=None, aot_model="averaged"):
+    """YAML text of one lateral (see the module docstring); lengths m, build deg/30 m.
+    ``aot_model``: the paper's model by default, cheap enough for the root finders and
+    sweeps these tests drive over dozens of runs (the default frequency-domain model is
+    driven by them in tests/test_limits.py::test_max_wob_with_the_default_aot_model)."""
     h, cas, dp, dpi, tj, ppf, dc = SIZES[hole]
     land = kop + 90.0 / build * 30.0
     shoe = min(land + 100.0, total_md - 200.0)
@@ -54,6 +57,7 @@ string:
      nominal_weight: {ppf} lb/ft}}
 operation: {{mode: {mode}, bit_depth: {total_md} m, wob: {wob_klbf} klbf, rop: 20 ft/h, {rpm}}}
 model: {{string: {model}, element_length: {element} m}}
+aot_model: {aot_model}
 {limits}
 """
 

@@ -46,7 +46,8 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
     case, plan = well
     rows = plan.aot_models
     names = [r["model"] for r in rows]
-    assert names == ["averaged", "harmonic", "harmonic (H = 3)", "coupled axial dynamics"]
+    assert names == ["averaged", "harmonic (H = 1)", "harmonic (H = 3)",
+                     "coupled axial dynamics"]
     dyn = rows[-1]
     cmp_row = plan.dynamic.row
     assert cmp_row["coupled_iterations"] > 0
@@ -74,8 +75,9 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
         assert abs(r["diff_pct"]) < 5.0, r
         assert r["length_m"] == pytest.approx(dyn["length_m"], rel=0.05)
     # the case's own model is the comparison's own run, and the only one marked
-    assert [r["case_model"] for r in rows] == [True, False, False, False]
-    assert rows[0]["gain_N"] == pytest.approx(cmp_row["gain_averaged_N"], rel=1e-12)
+    # (the family's wells take the default: the harmonic model with three harmonics)
+    assert [r["case_model"] for r in rows] == [False, False, True, False]
+    assert rows[2]["gain_N"] == pytest.approx(cmp_row["gain_averaged_N"], rel=1e-12)
 
 
 def test_case_model_is_marked_not_assumed():
@@ -116,7 +118,7 @@ def test_report_outputs_carry_the_table(tmp_path):
     assert list(csv["model"]) == [r["model"] for r in plan.aot_models]
     assert csv["gain_N"].tolist() == pytest.approx([r["gain_N"] for r in plan.aot_models])
     js = json.loads((tmp_path / "dynamic_compare.json").read_text())
-    assert js["aot_model"] == "averaged"
+    assert js["aot_model"] == "harmonic (H = 3)"
     assert [m["diff_N"] for m in js["models"]] == pytest.approx(
         [r["diff_N"] for r in plan.aot_models])
     assert js["row"]["gain_dynamic_coupled_N"] == pytest.approx(

@@ -418,13 +418,11 @@ def _zone_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, info):
                                              mesh.v0[inside])
             mu_ax[inside], mu_t[inside] = ax, tg
     else:
-        mu_ax = np.asarray(aot.mu_bar_profile(md_e, op.axial_speed, mesh.mu_s, mesh.mu_d,
-                                              mesh.v0, zones, shape), dtype=float)
-        if op.axial_speed == 0:
-            # At rest the base law uses impending slip at mu_s in the intended direction;
-            # outside the zones keep it, inside Eq. 5 with V = 0 gives 0.
-            amp = np.asarray(aot.velocity_amplitude(md_e, zones, shape))
-            mu_ax = np.where(amp > 0, mu_ax, mu_ax0)
+        # Eq. 5 integrated along each element, cut at the zone ends: continuous in the bit
+        # depth and the tool position. At rest the base law is impending slip at mu_s in
+        # the intended direction: kept outside the zones, Eq. 5 with V = 0 gives 0 inside.
+        mu_ax = aot.mu_bar_elements(mesh.md, op.axial_speed, mesh.mu_s, mesh.mu_d, mesh.v0,
+                                    zones, shape, outside=mu_ax0)
         mu_t = mu_t0
     return mu_ax, mu_t, info, np.sqrt(u_sq)
 
@@ -559,9 +557,11 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
         mu_ax = np.asarray(friction.averaged(op.axial_speed, vel_e, mesh.mu_s, mesh.mu_d,
                                              mesh.v0), float)
         if op.axial_speed == 0:
-            # at rest: impending slip (mu_s) where the string does not move
-            moving = vel_e > 1e-3 * max(float(vel_e.max()), 1e-300)
-            mu_ax = np.where(moving, mu_ax, mu_ax0)
+            # at rest: impending slip (mu_s) where the string does not move, weighted by
+            # the length of each element beyond the edge (continuous as the edge moves)
+            vel_n = np.interp(mesh.md, grid.md, res.velocity_amplitude)
+            frac = aot.moving_fraction(vel_n, 1e-3 * max(float(vel_n.max()), 1e-300))
+            mu_ax = frac * mu_ax + (1.0 - frac) * mu_ax0
         mu_t = mu_t0
     for a, t in zip([a for a in tools if a.force > 0], res.tools):
         youngs, density, area = wave_section(mesh, a.md, a.omega)

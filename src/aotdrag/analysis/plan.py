@@ -303,17 +303,24 @@ def build(case, *, include_dynamic=False, case_study=None, fig11_step=10.0,
     return plan
 
 
-def model_key(kind, options=None):
+def model_key(kind, options=None, operation=None):
     """What tells two AOT models apart in the comparison: the kind, and for ``harmonic``
-    the number of harmonics (default 1)."""
+    the number of harmonics (default: the model's for ``operation``,
+    :func:`aotdrag.model.default_harmonics`; without one, the sliding default)."""
     options = options or {}
-    return (kind, int(options.get("harmonics") or 1) if kind == "harmonic" else None)
+    if kind != "harmonic":
+        return (kind, None)
+    h = options.get("harmonics")
+    if not h:
+        h = (model.default_harmonics(operation) if operation is not None
+             else model.HARMONIC_HARMONICS)
+    return (kind, int(h))
 
 
-def model_label(kind, options=None) -> str:
-    """Name of an AOT model in the report: its kind, with H for several harmonics."""
-    k, h = model_key(kind, options)
-    return f"{k} (H = {h})" if h and h > 1 else k
+def model_label(kind, options=None, operation=None) -> str:
+    """Name of an AOT model in the report: its kind, with H for the harmonic model."""
+    k, h = model_key(kind, options, operation)
+    return f"{k} (H = {h})" if h else k
 
 
 def dynamic_reference(row: dict) -> tuple[float, float]:
@@ -366,13 +373,14 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
     """
     row = comparison.row
     gain_dyn, t_dyn = dynamic_reference(row)
-    own_key = model_key(case.aot_model, case.aot_options)
+    op = case.operation
+    own_key = model_key(case.aot_model, case.aot_options, op)
     wanted = [(kind, dict(opts)) for kind, opts in models]
-    if own_key not in [model_key(k, o) for k, o in wanted]:
+    if own_key not in [model_key(k, o, op) for k, o in wanted]:
         wanted.append((case.aot_model, dict(case.aot_options or {})))
     out = []
     for kind, opts in wanted:
-        key = model_key(kind, opts)
+        key = model_key(kind, opts, op)
         if key == own_key:
             res, seconds = comparison.averaged, row["time_averaged_s"]
         else:
@@ -382,7 +390,7 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
                                   comparison.bit_depth)
         if res.with_aot is None:
             continue
-        out.append(_model_row(model_label(kind, opts), kind, key == own_key, res, seconds,
+        out.append(_model_row(model_label(kind, opts, op), kind, key == own_key, res, seconds,
                               gain_dyn))
     out.append({"model": "coupled axial dynamics", "kind": "dynamic", "case_model": False,
                 "hookload_N": row["hookload_static_N"] + gain_dyn, "gain_N": gain_dyn,
