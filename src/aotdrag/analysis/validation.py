@@ -116,7 +116,7 @@ def averaged_rule(case, bit_depth=None, cut="balance", power=1.0, section="wave"
     mu0, _ = model.base_friction(mesh, op)
     md_e = mesh.md_e
     amp_sq = np.zeros_like(md_e)
-    zones = []
+    zones, tool_zones = [], []
     for a in [t for t in mesh.aots if t.active and t.force > 0]:
         e = int(np.clip(np.searchsorted(mesh.md, a.md, side="right") - 1, 0, mesh.n - 1))
         if section == "wave":
@@ -135,11 +135,16 @@ def averaged_rule(case, bit_depth=None, cut="balance", power=1.0, section="wave"
         shape = np.clip(1.0 - xi, 0.0, 1.0) ** float(power)
         amp_sq += (a.omega * inf.u_max * shape) ** 2
         zones.append((float(inf.length), float(inf.u_max)))
-    amp = np.sqrt(amp_sq)
-    mu = np.asarray(friction.averaged(op.axial_speed, amp, mesh.mu_s, mesh.mu_d, mesh.v0),
-                    dtype=float)
-    if op.axial_speed == 0:
-        mu = np.where(amp > 0, mu, mu0)
+        tool_zones.append(aot.ToolZone(a.md, float(inf.length), float(inf.u_max), a.omega))
+    if float(power) == 1.0:          # Eq. 6: the element integral, as model.run
+        mu = aot.mu_bar_elements(mesh.md, op.axial_speed, mesh.mu_s, mesh.mu_d, mesh.v0,
+                                 tool_zones, "linear", outside=mu0)
+    else:                            # another profile: Eq. 5 at the element mid-points
+        amp = np.sqrt(amp_sq)
+        mu = np.asarray(friction.averaged(op.axial_speed, amp, mesh.mu_s, mesh.mu_d,
+                                          mesh.v0), dtype=float)
+        if op.axial_speed == 0:
+            mu = np.where(amp > 0, mu, mu0)
     return model.static_tnd(case, mesh, op, mu_axial=mu), zones
 
 
