@@ -99,9 +99,10 @@ def test_rop_zero_removes_zone_friction_by_hand(tmp_path):
     assert r.base.hookload == pytest.approx(-mu * w * 3000.0, rel=1e-9)
     inside = np.abs(r.mesh.md_e - r.aot[0].md_m) < L / 2
     assert np.all(r.with_aot.mu_axial[inside] == 0.0)
-    # Elements cut by the zone edges keep their friction: count whole elements (1 m).
+    # Elements cut by the zone edges take their length-weighted mean (aot.mu_bar_elements):
+    # the friction removed is mu w over exactly the zone length, not whole elements
     gain = r.with_aot.hookload - r.base.hookload
-    assert gain == pytest.approx(mu * w * inside.sum(), rel=1e-9)
+    assert gain == pytest.approx(mu * w * L, rel=1e-9)
     assert abs(inside.sum() - L) <= 2.0
 
 
