@@ -455,12 +455,17 @@ def default_harmonics(op) -> int:
 def harmonic_grid(mesh, contact_force, mu_reference, tools, harmonics):
     """The frequency domain's axial grid (:func:`aotdrag.dynamics.string.axial_grid`):
     near-uniform elements of 1/:data:`HARMONIC_ELEMENTS_PER_WAVELENGTH` of the shortest
-    wavelength of the highest harmonic, a node at each tool, and per element the mass,
+    wavelength of the highest harmonic (for one harmonic a sixth of the fundamental's),
+    a node at each tool, and per element the mass,
     compliance and friction capacity of the mesh over the same span."""
     from .dynamics.string import axial_grid
     c = float(np.min(np.sqrt(np.asarray(mesh.ea, float) / np.asarray(mesh.mass, float))))
     omega = max(a.omega for a in tools)
-    h = 2 * np.pi * c / (int(harmonics) * omega) / HARMONIC_ELEMENTS_PER_WAVELENGTH
+    # the describing function converges at first order only (the kink of its damping at
+    # A = V): half the three-harmonic element (family-08: -8.2 / -4.4 / -3.9 / -3.8 % at
+    # 1/20, 1/60, 1/120, 1/240 of the fundamental's wavelength); it costs milliseconds
+    per = HARMONIC_ELEMENTS_PER_WAVELENGTH * (6 if int(harmonics) == 1 else int(harmonics))
+    h = 2 * np.pi * c / omega / per
     return axial_grid(mesh.md, mesh.h, mesh.ea, mesh.mass, contact_force, mesh.mu_s,
                       mesh.mu_d, mesh.v0, mu_reference, [a.md for a in tools], h)
 
