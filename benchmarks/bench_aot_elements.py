@@ -23,13 +23,14 @@ import aotdrag
 from aotdrag import aot, model
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from well_family import family  # noqa: E402
+from well_family import family
 
 LENGTHS = (5.0, 2.0, 1.0, 0.5)
 REFERENCE = 0.25
 
 
 def inputs(case, bit_depth=None):
+    case = case.replace(aot_model="averaged")      # the paper's zone model (Eq. 6, 9-11)
     res = model.run(case, bit_depth=bit_depth)
     mesh = res.mesh
     op = dataclasses.replace(case.operation, bit_depth=float(mesh.bit_depth))
@@ -103,7 +104,7 @@ def main(argv=None):
         f"{'|'.join(f'{e:7.2f}' for e in w):>23s}" for w in worst))
     # cost of one evaluation, side by side (2 m elements, the case study at rest and moving)
     for name, case in cases()[-2:]:
-        res, mesh, op, zones, mu0 = inputs(case.replace(element_length=2.0))
+        _res, mesh, op, zones, mu0 = inputs(case.replace(element_length=2.0))
         t = {}
         for f in RULES:
             f(mesh, op, zones, mu0)

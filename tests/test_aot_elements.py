@@ -86,6 +86,7 @@ def test_zone_end_inside_an_element_is_the_length_weighted_mean():
 # --- the T&D: continuity and convergence --------------------------------------------------------
 
 def _inputs(case, bit_depth=None):
+    case = case.replace(aot_model="averaged")      # the paper's zone model (Eq. 6, 9-11)
     res = model.run(case, bit_depth=bit_depth)
     mesh = res.mesh
     op = dataclasses.replace(case.operation, bit_depth=float(mesh.bit_depth))
@@ -169,7 +170,7 @@ def test_mesh_convergence_is_not_worse():
         for case in (base, base.replace(operation={"rop": 0.0})):
             def gain(h, case=case):
                 c = case.replace(element_length=h)
-                return _hookloads(c) - model.run(c).base.hookload
+                return _hookloads(c) - _inputs(c)[0].base.hookload
             ref = gain(0.5)[1]
             for i, h in enumerate((5.0, 2.0, 1.0)):
                 worst[i] = np.maximum(worst[i], np.abs(gain(h) - ref))

@@ -46,7 +46,8 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
     case, plan = well
     rows = plan.aot_models
     names = [r["model"] for r in rows]
-    assert names == ["averaged", "harmonic", "harmonic (H = 3)", "coupled axial dynamics"]
+    assert names == ["averaged", "harmonic (H = 1)", "harmonic (H = 3)",
+                     "coupled axial dynamics"]
     dyn = rows[-1]
     cmp_row = plan.dynamic.row
     assert cmp_row["coupled_iterations"] > 0
@@ -73,35 +74,46 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
     for r in rows[1:3]:
         assert abs(r["diff_pct"]) < 5.0, r
         assert r["length_m"] == pytest.approx(dyn["length_m"], rel=0.05)
-    # the case's own model is the comparison's own run, and the only one marked
-    assert [r["case_model"] for r in rows] == [True, False, False, False]
-    assert rows[0]["gain_N"] == pytest.approx(cmp_row["gain_averaged_N"], rel=1e-12)
+    # the case's own model (whichever the default is) is the comparison's own run, and the
+    # only one marked
+    own = plan_mod.model_label(case.aot_model, case.aot_options, case.operation)
+    assert [r["model"] for r in rows if r["case_model"]] == [own]
+    mine = next(r for r in rows if r["case_model"])
+    assert mine["gain_N"] == pytest.approx(cmp_row["gain_averaged_N"], rel=1e-12)
 
 
-def test_case_model_is_marked_not_assumed():
-    """A case whose own model is harmonic (H = 3): that row is marked and holds the
-    comparison's own run; the "averaged" columns of the comparison are labelled by the
-    case's model, not as the paper's averaged model."""
+@pytest.mark.parametrize(("kind", "harmonics", "label"),
+                         [("averaged", None, "averaged"),
+                          ("harmonic", 3, "harmonic (H = 3)")])
+def test_case_model_is_marked_not_assumed(kind, harmonics, label):
+    """Whichever model the case selects is the marked row and holds the comparison's own
+    run; the comparison's "averaged" columns are labelled by the case's model."""
     base = aotdrag.load_case(family()[CHEAP[0]][1])
-    case = base.replace(aot_model="harmonic", aot_options={**base.aot_options, "harmonics": 3})
+    opts = {k: v for k, v in base.aot_options.items() if k != "harmonics"}
+    if harmonics:
+        opts["harmonics"] = harmonics
+    case = base.replace(aot_model=kind, aot_options=opts)
     cmp = validation.compare_depth(case)
     rows = plan_mod.compare_models(case, cmp)
-    marked = [r["model"] for r in rows if r["case_model"]]
-    assert marked == ["harmonic (H = 3)"]
+    assert [r["model"] for r in rows if r["case_model"]] == [label]
     own = next(r for r in rows if r["case_model"])
     assert own["gain_N"] == pytest.approx(cmp.row["gain_averaged_N"], rel=1e-12)
-    frame = report.tables._dynamic_rows(cmp.row, "harmonic (H = 3)")
-    assert "hookload gain, harmonic (H = 3) model (the case's)" in set(frame["quantity"])
-    assert not any(q.startswith("hookload, averaged") for q in frame["quantity"])
-    # the paper's model is still compared, with its own numbers
-    avg = next(r for r in rows if r["model"] == "averaged")
-    res = _independent(base, "averaged", None, cmp.bit_depth)
-    assert avg["gain_N"] == pytest.approx(res.with_aot.hookload - res.base.hookload,
-                                          rel=1e-9)
+    frame = report.tables._dynamic_rows(cmp.row, label)
+    assert f"hookload gain, {label} model (the case's)" in set(frame["quantity"])
+    others = {"averaged", "harmonic (H = 3)"} - {label}
+    assert not any(o in q for q in frame["quantity"] for o in others)
+    # every other model is still compared, with its own numbers
+    for r in rows:
+        if r["case_model"] or r["kind"] == "dynamic":
+            continue
+        h = int(r["model"].split("= ")[1].rstrip(")")) if r["kind"] == "harmonic" else None
+        res = _independent(base, r["kind"], h, cmp.bit_depth)
+        assert r["gain_N"] == pytest.approx(res.with_aot.hookload - res.base.hookload,
+                                            rel=1e-9)
 
 
 def test_report_outputs_carry_the_table(tmp_path):
-    _case, plan = _well(CHEAP[0])
+    case, plan = _well(CHEAP[0])
     rep = report.write_report(plan, tmp_path, pdf=True)
     html = rep.html.read_text(encoding="utf-8")
     assert "AOT models against the coupled dynamics" in html
@@ -116,7 +128,8 @@ def test_report_outputs_carry_the_table(tmp_path):
     assert list(csv["model"]) == [r["model"] for r in plan.aot_models]
     assert csv["gain_N"].tolist() == pytest.approx([r["gain_N"] for r in plan.aot_models])
     js = json.loads((tmp_path / "dynamic_compare.json").read_text())
-    assert js["aot_model"] == "averaged"
+    assert js["aot_model"] == plan_mod.model_label(case.aot_model, case.aot_options,
+                                                   case.operation)
     assert [m["diff_N"] for m in js["models"]] == pytest.approx(
         [r["diff_N"] for r in plan.aot_models])
     assert js["row"]["gain_dynamic_coupled_N"] == pytest.approx(

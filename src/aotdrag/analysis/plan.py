@@ -31,9 +31,9 @@ OPERATION_ORDER = ("trip_out", "trip_in", "rotate_off_bottom", "slide", "drill_r
 BROOMSTICK_POINTS = 60
 AOT_SWEEP_POINTS = 24
 #: AOT models of the dynamic comparison's model table, ``(kind, options)``: the paper's
-#: averaged model and the frequency-domain model with one and three harmonics (H = 3 costs
-#: ~4 s on the case study against minutes for the dynamics). The case's own model is added
-#: when it is none of these.
+#: averaged model and the frequency-domain model with one and three harmonics (H = 3 cost
+#: 4-11 s on the case study before main's compiled solver, against 20 s for the coupled
+#: dynamics). The case's own model is added when it is none of these.
 COMPARED_MODELS = (("averaged", {}), ("harmonic", {"harmonics": 1}),
                    ("harmonic", {"harmonics": 3}))
 
@@ -303,17 +303,24 @@ def build(case, *, include_dynamic=False, case_study=None, fig11_step=10.0,
     return plan
 
 
-def model_key(kind, options=None):
+def model_key(kind, options=None, operation=None):
     """What tells two AOT models apart in the comparison: the kind, and for ``harmonic``
-    the number of harmonics (default 1)."""
+    the number of harmonics (the case's, else the model's default for ``operation``:
+    :func:`aotdrag.model.default_harmonics`)."""
     options = options or {}
-    return (kind, int(options.get("harmonics") or 1) if kind == "harmonic" else None)
+    if kind != "harmonic":
+        return (kind, None)
+    h = options.get("harmonics")
+    if not h:
+        h = model.default_harmonics(operation) if operation is not None else \
+            model.HARMONIC_HARMONICS
+    return (kind, int(h))
 
 
-def model_label(kind, options=None) -> str:
-    """Name of an AOT model in the report: its kind, with H for several harmonics."""
-    k, h = model_key(kind, options)
-    return f"{k} (H = {h})" if h and h > 1 else k
+def model_label(kind, options=None, operation=None) -> str:
+    """Name of an AOT model in the report: its kind, and H for the harmonic model."""
+    k, h = model_key(kind, options, operation)
+    return f"{k} (H = {h})" if h else k
 
 
 def dynamic_reference(row: dict) -> tuple[float, float]:
@@ -356,7 +363,7 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
     one row per model of ``models`` (``(kind, options)``; the case's own model added when
     missing), then the dynamics' row.
 
-    Each row: ``model`` (label: kind, and H for several harmonics), ``kind``,
+    Each row: ``model`` (label: kind, and H for the harmonic model), ``kind``,
     ``case_model`` (True for the case's own AOT model), ``hookload_N`` with the AOT,
     ``gain_N`` (with minus without AOT), ``diff_N`` and ``diff_pct`` (gain minus the
     coupled dynamics' gain, N and % of it), ``u_max_m`` and ``length_m`` (first active
@@ -366,13 +373,14 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
     """
     row = comparison.row
     gain_dyn, t_dyn = dynamic_reference(row)
-    own_key = model_key(case.aot_model, case.aot_options)
+    op = case.operation
+    own_key = model_key(case.aot_model, case.aot_options, op)
     wanted = [(kind, dict(opts)) for kind, opts in models]
-    if own_key not in [model_key(k, o) for k, o in wanted]:
+    if own_key not in [model_key(k, o, op) for k, o in wanted]:
         wanted.append((case.aot_model, dict(case.aot_options or {})))
     out = []
     for kind, opts in wanted:
-        key = model_key(kind, opts)
+        key = model_key(kind, opts, op)
         if key == own_key:
             res, seconds = comparison.averaged, row["time_averaged_s"]
         else:
@@ -382,8 +390,8 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
                                   comparison.bit_depth)
         if res.with_aot is None:
             continue
-        out.append(_model_row(model_label(kind, opts), kind, key == own_key, res, seconds,
-                              gain_dyn))
+        out.append(_model_row(model_label(kind, opts, op), kind, key == own_key, res,
+                              seconds, gain_dyn))
     out.append({"model": "coupled axial dynamics", "kind": "dynamic", "case_model": False,
                 "hookload_N": row["hookload_static_N"] + gain_dyn, "gain_N": gain_dyn,
                 "diff_N": 0.0, "diff_pct": 0.0, "u_max_m": row["u_max_dynamic_m"],

@@ -398,7 +398,7 @@ def _dynamic_section(d: _Doc, plan):
     comp = plan.dynamic
     if comp is None:
         return
-    own = model_label(plan.case.aot_model, plan.case.aot_options)
+    own = model_label(plan.case.aot_model, plan.case.aot_options, plan.case.operation)
     d.h(f"Dynamic model vs the {own} model", "dynamic")
     d.p(f"The case's AOT model ({own}: the T&D with its μ̄(x)) against the 1D axial "
         "dynamics (Eq. 3) coupled to the T&D at the case's bit depth "
