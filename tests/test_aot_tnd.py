@@ -97,12 +97,13 @@ def test_rop_zero_removes_zone_friction_by_hand(tmp_path):
     assert r.aot[0].length_m == pytest.approx(L, rel=1e-9)
     # At rest the plain T&D uses impending slip downhole at μ_s: friction μ w per metre
     assert r.base.hookload == pytest.approx(-mu * w * 3000.0, rel=1e-9)
-    inside = np.abs(r.mesh.md_e - r.aot[0].md_m) < L / 2
-    assert np.all(r.with_aot.mu_axial[inside] == 0.0)
-    # Elements cut by the zone edges keep their friction: count whole elements (1 m).
+    md, tool = r.mesh.md, r.aot[0].md_m
+    whole = (np.abs(md[:-1] - tool) <= L / 2) & (np.abs(md[1:] - tool) <= L / 2)
+    assert np.all(r.with_aot.mu_axial[whole] == 0.0)
+    # Elements cut by the zone edges take the friction of their part outside the zone
+    # (aot.mu_bar_elements): the change is the friction over exactly L.
     gain = r.with_aot.hookload - r.base.hookload
-    assert gain == pytest.approx(mu * w * inside.sum(), rel=1e-9)
-    assert abs(inside.sum() - L) <= 2.0
+    assert gain == pytest.approx(mu * w * L, rel=1e-9)
 
 
 def test_two_separate_tools_add_up(tmp_path):

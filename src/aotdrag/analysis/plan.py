@@ -31,9 +31,9 @@ OPERATION_ORDER = ("trip_out", "trip_in", "rotate_off_bottom", "slide", "drill_r
 BROOMSTICK_POINTS = 60
 AOT_SWEEP_POINTS = 24
 #: AOT models of the dynamic comparison's model table, ``(kind, options)``: the paper's
-#: averaged model and the frequency-domain model with one and three harmonics (H = 3 cost
-#: 4-11 s on the case study before main's compiled solver, against 20 s for the coupled
-#: dynamics). The case's own model is added when it is none of these.
+#: averaged model and the frequency-domain model with one and three harmonics (H = 3 costs
+#: ~4 s on the case study against minutes for the dynamics). The case's own model is added
+#: when it is none of these.
 COMPARED_MODELS = (("averaged", {}), ("harmonic", {"harmonics": 1}),
                    ("harmonic", {"harmonics": 3}))
 
@@ -305,20 +305,20 @@ def build(case, *, include_dynamic=False, case_study=None, fig11_step=10.0,
 
 def model_key(kind, options=None, operation=None):
     """What tells two AOT models apart in the comparison: the kind, and for ``harmonic``
-    the number of harmonics (the case's, else the model's default for ``operation``:
-    :func:`aotdrag.model.default_harmonics`)."""
+    the number of harmonics (default: the model's for ``operation``,
+    :func:`aotdrag.model.default_harmonics`; without one, the sliding default)."""
     options = options or {}
     if kind != "harmonic":
         return (kind, None)
     h = options.get("harmonics")
     if not h:
-        h = model.default_harmonics(operation) if operation is not None else \
-            model.HARMONIC_HARMONICS
+        h = (model.default_harmonics(operation) if operation is not None
+             else model.HARMONIC_HARMONICS)
     return (kind, int(h))
 
 
 def model_label(kind, options=None, operation=None) -> str:
-    """Name of an AOT model in the report: its kind, and H for the harmonic model."""
+    """Name of an AOT model in the report: its kind, with H for the harmonic model."""
     k, h = model_key(kind, options, operation)
     return f"{k} (H = {h})" if h else k
 
@@ -363,7 +363,7 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
     one row per model of ``models`` (``(kind, options)``; the case's own model added when
     missing), then the dynamics' row.
 
-    Each row: ``model`` (label: kind, and H for the harmonic model), ``kind``,
+    Each row: ``model`` (label: kind, and H for several harmonics), ``kind``,
     ``case_model`` (True for the case's own AOT model), ``hookload_N`` with the AOT,
     ``gain_N`` (with minus without AOT), ``diff_N`` and ``diff_pct`` (gain minus the
     coupled dynamics' gain, N and % of it), ``u_max_m`` and ``length_m`` (first active
@@ -390,8 +390,8 @@ def compare_models(case, comparison, models=COMPARED_MODELS) -> list:
                                   comparison.bit_depth)
         if res.with_aot is None:
             continue
-        out.append(_model_row(model_label(kind, opts, op), kind, key == own_key, res,
-                              seconds, gain_dyn))
+        out.append(_model_row(model_label(kind, opts, op), kind, key == own_key, res, seconds,
+                              gain_dyn))
     out.append({"model": "coupled axial dynamics", "kind": "dynamic", "case_model": False,
                 "hookload_N": row["hookload_static_N"] + gain_dyn, "gain_N": gain_dyn,
                 "diff_N": 0.0, "diff_pct": 0.0, "u_max_m": row["u_max_dynamic_m"],
