@@ -165,13 +165,13 @@ def speed():
     cmp, t_dyn = _timed(lambda: compare_depth(case, coupled_iterations=3), 1)
     print(f"case study: aotdrag dynamic (coupled, {cmp.row['coupled_iterations']} extra runs) "
           f"{t_dyn:.2f} s, gain {cmp.row['gain_dynamic_coupled_N'] / 1e3:.1f} kN", flush=True)
-    runs = [("averaged", {}), ("harmonic", {})]
+    runs = [("averaged", {}), ("harmonic", {}), ("harmonic", {"harmonics": 1})]
     runs += [("harmonic", {"harmonics": H, "eta": eta}) for H, eta in SPEED_SETTINGS]
     for kind, opts in runs:
         c = _with_model(case, kind, **opts)
         model.run(c)
-        res, t = _timed(lambda c=c: model.run(c), 5 if not opts else 3)
-        label = kind + "".join(f" {k}={v}" for k, v in opts.items())
+        res, t = _timed(lambda c=c: model.run(c), 3)
+        label = kind + ("".join(f" {k}={v}" for k, v in opts.items()) or " (default)")
         print(f"  {label}: {t * 1e3:.1f} ms, gain "
               f"{(res.with_aot.hookload - res.base.hookload) / 1e3:.2f} kN: ratio "
               f"{t_dyn / t:.0f}x", flush=True)

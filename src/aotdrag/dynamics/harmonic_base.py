@@ -16,6 +16,8 @@ ETA = 0.1
 #: Residual tolerance of a converged solve, relative to the tool force: ||r||_2 (N, all
 #: nodes and harmonics) <= R_TOL F_e.
 R_TOL = 1e-6
+#: Start each backtracking line search at twice the previous step (else at 1).
+ADAPTIVE_STEP = True
 
 
 @dataclass(frozen=True)
@@ -157,6 +159,7 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
     r, J = evaluate(x, True)
     nr = float(np.linalg.norm(r))
     full = True
+    first = 1.0
     for it in range(1, max_iter + 1):
         try:
             dx = J.solve(-r)
@@ -164,17 +167,21 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
             return x, it, False, nr
         if not np.all(np.isfinite(dx)):
             return x, it, False, nr
-        step = 1.0
+        step = first
         while True:
             xt = x + step * dx
             # the Jacobian with the trial only where a full step is likely to be taken
-            rt, Jt = evaluate(xt, full and step == 1.0)
+            rt, Jt = evaluate(xt, full and step == first)
             nt = float(np.linalg.norm(rt))
             if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
                 break
             step *= 0.5
         x, r, nr = xt, rt, nt
-        full = step == 1.0
+        full = step == first            # the first trial taken: likely again next time
+        if ADAPTIVE_STEP:
+            # the next line search starts at twice the step just taken (a damped Newton
+            # that needed 1/16 would waste the 1, 1/2 and 1/4 trials again)
+            first = min(1.0, 2.0 * step)
         if np.max(np.abs(dx)) <= tol * scale and nr <= r_tol:
             return x, it, True, nr
         J = Jt if Jt is not None else evaluate(x, True)[1]
