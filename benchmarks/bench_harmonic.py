@@ -171,7 +171,8 @@ def speed():
         c = _with_model(case, kind, **opts)
         model.run(c)
         res, t = _timed(lambda c=c: model.run(c), 3)
-        label = kind + ("".join(f" {k}={v}" for k, v in opts.items()) or " (default)")
+        label = kind + ("".join(f" {k}={v}" for k, v in opts.items()) or (
+            " (the default model)" if kind == "harmonic" else " (the paper's)"))
         print(f"  {label}: {t * 1e3:.1f} ms, gain "
               f"{(res.with_aot.hookload - res.base.hookload) / 1e3:.2f} kN: ratio "
               f"{t_dyn / t:.0f}x", flush=True)
