@@ -152,3 +152,30 @@ def test_bad_input():
         hm.solve_tools(bar, 25, 10e3, 50.0, harmonics=0)
     with pytest.raises(InputError):
         hm.bar_from_elements(h, E * AREA, RHO * AREA, -1.0, 0.3, 0.3)
+
+
+def test_two_tools_with_three_harmonics_keep_each_zones_mean_friction():
+    """Tools far apart, H = 3, sliding: in each zone's core the combined mean friction is
+    that tool's own (the RMS rule acts on the amplitude of the harmonic slip with the same
+    Eq. 5 mean, which for one tool gives back its own mean), and everywhere it is Eq. 5 at
+    the RMS of the two equivalent amplitudes."""
+    from aotdrag.dynamics.harmonic_aft import mean_friction
+    _h, bar = _bar(8000.0, 800, rop=0.005)
+    both = hm.solve_tools(bar, [200, 600], [30e3, 40e3], [90.0, 120.0], 3, eta=0.05)
+    one = hm.solve_tools(bar, 200, 30e3, 90.0, 3, eta=0.05)
+    two = hm.solve_tools(bar, 600, 40e3, 120.0, 3, eta=0.05)
+    trib = hm._lump(np.diff(bar.s), bar.n_nodes - 1)
+    for solo, node in ((one, 200), (two, 600)):
+        core = np.abs(np.arange(bar.n_nodes) - node) <= 10
+        np.testing.assert_allclose(both.mean_friction[core], solo.mean_friction[core],
+                                   rtol=2e-3)
+        # the equivalent amplitude gives back the tool's own mean (the inverse of Eq. 5)
+        own = mean_friction(bar, solo.U[0], solo.tools[0].omega, 0.05)
+        a_eq = hm._eq5_amplitude(bar, own, solo.velocity_amplitude)
+        np.testing.assert_allclose(hm._eq5_node_mean(bar, a_eq)[core], own[core], rtol=1e-9)
+    a1 = hm._eq5_amplitude(bar, mean_friction(bar, one.U[0], 90.0, 0.05),
+                           one.velocity_amplitude)
+    a2 = hm._eq5_amplitude(bar, mean_friction(bar, two.U[0], 120.0, 0.05),
+                           two.velocity_amplitude)
+    np.testing.assert_allclose(both.mean_friction * trib,
+                               hm._eq5_node_mean(bar, np.hypot(a1, a2)), rtol=1e-9, atol=1e-9)

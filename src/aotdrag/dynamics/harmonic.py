@@ -434,12 +434,14 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
                               RuntimeWarning, stacklevel=2)
                 ok_all = False
         env_sq += env ** 2
-        vel_sq += vel ** 2
+        closed = H == 1 and bar.coulomb and not bar.rotating
+        own = None if closed else mean_friction(bar, sol.U, w, eta)   # the law it solved
+        # several tools combine by the RMS rule on the amplitude of the harmonic slip with
+        # the same mean friction (for one harmonic the velocity amplitude itself); the peak
+        # velocity of a multi-harmonic slip would overstate its reduction
+        vel_sq += (vel if closed else _eq5_amplitude(bar, own, vel)) ** 2
         if len(active) == 1:
-            if H == 1 and bar.coulomb and not bar.rotating:
-                f0 = _eq5_node_mean(bar, vel)       # Eq. 5 in closed form
-            else:                                   # the mean of the law the AFT solved
-                f0 = mean_friction(bar, sol.U, w, eta)
+            f0 = _eq5_node_mean(bar, vel) if closed else own
         inf = influence_extent(bar.s, env, k, threshold)
         tools.append(ToolHarmonic(k, float(F), float(w), inf.length, inf.u_max, inf.left,
                                   inf.right, tuple(inf.at_boundary), sol.iterations,
@@ -461,6 +463,19 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
         u_max=first.u_max if first else 0.0, harmonics=H, iterations=iters,
         converged=bool(ok_all), wall_time=time.perf_counter() - t0, threshold=threshold,
         aot_nodes=np.asarray(nodes, np.int64), tools=tools, U=Us)
+
+
+def _eq5_amplitude(bar: HarmonicBar, f0: np.ndarray, vel: np.ndarray) -> np.ndarray:
+    """Velocity amplitude A (m/s) of the harmonic slip V + A sin whose Eq. 5 mean friction
+    (Coulomb, mu_d) equals the node's mean relative friction ``f0`` (N): the inverse of
+    :func:`_eq5_node_mean`; ``vel`` where the slip does not reverse or V = 0 (no inverse)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mean_sign = np.where(bar.p_d > 0, (bar.p_ref * bar.free - f0) /
+                             np.where(bar.p_d > 0, bar.p_d, 1.0), 1.0)
+        ms = np.abs(np.clip(mean_sign, -1.0, 1.0))
+        a = abs(bar.rop) / np.sin(0.5 * math.pi * ms)
+    ok = (bar.rop != 0) & (bar.p_d > 0) & (bar.free > 0) & (ms < 1.0 - 1e-12) & np.isfinite(a)
+    return np.where(ok, a, np.minimum(vel, abs(bar.rop)) if bar.rop != 0 else vel)
 
 
 def _eq5_node_mean(bar: HarmonicBar, vel: np.ndarray) -> np.ndarray:
