@@ -81,3 +81,33 @@ def test_dynamic_json_contract(tmp_path):
     tool = d["tools"][0]
     for side in ("model", "dynamic"):
         assert {"md_m", "length_m", "u_max_m"} <= set(tool[side])
+
+
+def test_a_collapsed_or_unconverged_solve_is_said_not_silent(cheap_wells, monkeypatch):
+    """A multi-harmonic solve that collapses to a near-zero amplitude is not a solution:
+    the tool takes the describing function and the result says so; a solve that does not
+    converge puts a not_converged warning on the result."""
+    from aotdrag.dynamics import harmonic as hm
+    case = cheap_wells[0]
+    good = model.run(case)
+    assert not {"aot_model_fallback", "not_converged"} & {w.code for w in good.warnings}
+    real = hm.harmonic_balance
+
+    def collapsed(*a, **k):
+        sol = real(*a, **k)
+        return dataclasses.replace(sol, U=1e-3 * sol.U)
+    monkeypatch.setattr(hm, "harmonic_balance", collapsed)
+    with pytest.warns(RuntimeWarning, match="collapsed"):
+        fell = model.run(case)
+    assert "aot_model_fallback" in {w.code for w in fell.warnings}
+    h1 = model.run(dataclasses.replace(case, aot_options={**case.aot_options,
+                                                           "harmonics": 1}))
+    gain = fell.with_aot.hookload - fell.base.hookload
+    assert gain == pytest.approx(h1.with_aot.hookload - h1.base.hookload, rel=0.02)
+
+    def unconverged(*a, **k):
+        return dataclasses.replace(real(*a, **k), converged=False)
+    monkeypatch.setattr(hm, "harmonic_balance", unconverged)
+    bad = model.run(case)
+    assert "not_converged" in {w.code for w in bad.warnings}
+    assert "not_converged" in [w["code"] for w in bad.to_dict()["warnings"]]

@@ -221,6 +221,18 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
                 f"the {case.aot_model} AOT model's coupling to the contact force did not "
                 f"settle in {passes} passes (tolerance {COUPLED_TOL:g} of the gain); the "
                 "hookload with the AOT is that of the last pass"))
+        if state.get("solve_converged") is False:
+            aot_w.append(checks.ResultWarning(
+                "not_converged", None,
+                f"the {case.aot_model} AOT model's frequency-domain solve did not converge "
+                "(residual above 1e-6 of the tool force); its zone and hookload gain are "
+                "not reliable"))
+        if state.get("fallbacks"):
+            aot_w.append(checks.ResultWarning(
+                "aot_model_fallback", None,
+                f"the {case.aot_model} AOT model's multi-harmonic solve collapsed for "
+                f"{len(state['fallbacks'])} tool(s); the describing function (one "
+                "harmonic, within 11 % on the well family) was used for them"))
     aot_w = loader_w + aot_w
     with_aot.extra["U"] = amp_u
     info += [_inactive_info(a) for a in mesh.aots if a not in active]
@@ -550,7 +562,10 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
         U0=options.get("_U0"), gain=HARMONIC_GAIN if gain is None else float(gain),
         eta=_pass_eta(options))
     if isinstance(options.get("_state"), dict):
-        options["_state"]["U0"] = res.U     # warm start of the next mean-field iteration
+        st = options["_state"]
+        st["U0"] = res.U     # warm start of the next mean-field iteration
+        # what the last pass's solve says about itself (the result's warnings)
+        st["solve_converged"], st["fallbacks"] = bool(res.converged), list(res.fallbacks)
     md_e = mesh.md_e
     vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
     env_e = np.interp(md_e, grid.md, res.envelope)

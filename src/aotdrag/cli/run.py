@@ -83,7 +83,8 @@ def print_summary(res, units):
 #: Colour of each warning code: lock-up and broken limits red, buckling yellow.
 WARNING_STYLE = {"lockup": "bold red", "not_converged": "bold red", "torque_limit": "red",
                  "tension_limit": "red", "hookload_limit": "red",
-                 "helical_buckling": "yellow", "sinusoidal_buckling": "yellow"}
+                 "helical_buckling": "yellow", "sinusoidal_buckling": "yellow",
+                 "aot_model_fallback": "yellow"}
 
 
 def print_warnings(res, console=None):

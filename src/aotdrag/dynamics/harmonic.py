@@ -333,6 +333,9 @@ class HarmonicResult:
     U: list = field(default_factory=list, repr=False)
     wave_length: float | None = None
     force_length: float | None = None
+    #: nodes of the tools whose multi-harmonic solve collapsed and that took the
+    #: describing function instead
+    fallbacks: list = field(default_factory=list)
 
     @property
     def influences(self) -> list:
@@ -399,7 +402,7 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
     env_sq = np.zeros(nn)
     vel_sq = np.zeros(nn)
     f0 = None
-    tools, Us, iters, ok_all = [], [], 0, True
+    tools, Us, iters, ok_all, fallbacks = [], [], 0, True, []
     active = [(j, k, F, w) for j, (k, F, w) in enumerate(zip(nodes, forces, omegas)) if F > 0]
     for j, k, F, w in active:
         start = None if U0 is None else U0[j]
@@ -412,7 +415,6 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
                 start = first.U
             sol = harmonic_balance(bar, k, F, w, harmonics=H, eta=eta, U0=start)
         iters += sol.iterations
-        ok_all &= sol.converged
         nt = samples(H, eta)
         if H == 1:                      # one harmonic: amplitudes in closed form
             env = np.abs(sol.U[:, 0])
@@ -426,13 +428,23 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
             # converged; the describing function it started from bounds a real response
             # within tens of per cent, so a collapse far below it is not a solution.
             df_amp = float(np.abs(np.asarray(start)[k, 0]))
-            if sol.converged and not env[k] >= 0.2 * df_amp:
+            if not env[k] >= 0.2 * df_amp:
+                # not a solution: fall back to the describing function for this tool (its
+                # fundamental, no higher harmonics) and say so
                 import warnings
                 warnings.warn(f"harmonic balance with H = {H}: the amplitude at the tool "
                               f"collapsed to {env[k]:.3g} m against {df_amp:.3g} m of the "
-                              "describing function; result marked not converged",
+                              "describing function; the describing function is used",
                               RuntimeWarning, stacklevel=2)
-                ok_all = False
+                df = describing_function(bar, k, F, w, gain=gain)
+                iters += df.iterations
+                U = np.zeros_like(sol.U)
+                U[:, 0] = df.U[:, 0]
+                sol = dataclasses.replace(sol, U=U, converged=df.converged)
+                fallbacks.append(k)
+                env, vel = amplitudes(np.ascontiguousarray(U.real),
+                                      np.ascontiguousarray(U.imag), float(w), ct[:1], st[:1])
+        ok_all &= sol.converged
         env_sq += env ** 2
         closed = H == 1 and bar.coulomb and not bar.rotating
         own = None if closed else mean_friction(bar, sol.U, w, eta)   # the law it solved
@@ -462,7 +474,7 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
         influence_length=first.length if first else 0.0,
         u_max=first.u_max if first else 0.0, harmonics=H, iterations=iters,
         converged=bool(ok_all), wall_time=time.perf_counter() - t0, threshold=threshold,
-        aot_nodes=np.asarray(nodes, np.int64), tools=tools, U=Us)
+        aot_nodes=np.asarray(nodes, np.int64), tools=tools, U=Us, fallbacks=fallbacks)
 
 
 def _eq5_amplitude(bar: HarmonicBar, f0: np.ndarray, vel: np.ndarray) -> np.ndarray:

@@ -14,7 +14,9 @@ Each check is a small pure function on arrays that returns typed
 - ``tension_limit``: the tension plus the required margin of overpull exceeds the
   allowable load, minimum yield strength × body area / design factor (API RP 7G);
 - ``hookload_limit``: the hookload exceeds the rig's capacity;
-- ``not_converged``: the solve did not converge.
+- ``not_converged``: the solve did not converge;
+- ``aot_model_fallback``: the AOT model fell back to a simpler one for a tool (the
+  frequency-domain model's multi-harmonic solve collapsed: the describing function used).
 
 The effective tension is used for the tension check: it is at least the true tension
 (T_true = T_eff − p A_steel with equal inside and outside pressure), so the check is
@@ -29,7 +31,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 CODES = ("lockup", "helical_buckling", "sinusoidal_buckling", "torque_limit",
-         "tension_limit", "hookload_limit", "not_converged")
+         "tension_limit", "hookload_limit", "not_converged", "aot_model_fallback")
 
 #: Limit criteria of :mod:`aotdrag.analysis.limits` (the largest WOB).
 CRITERIA = ("helical", "sinusoidal", "lockup", "hookload")
