@@ -111,3 +111,21 @@ def test_a_collapsed_or_unconverged_solve_is_said_not_silent(cheap_wells, monkey
     bad = model.run(case)
     assert "not_converged" in {w.code for w in bad.warnings}
     assert "not_converged" in [w["code"] for w in bad.to_dict()["warnings"]]
+
+
+def test_rotating_one_and_three_harmonics_agree():
+    """With rotation the axial friction is smooth and nearly linear in the vibration
+    (w / sqrt(w^2 + v_rot^2)): one and three harmonics give the same gain, a small one (the
+    rotation already removes most of the axial drag), on generated rotating wells."""
+    from well_family import rotating_family
+    for _name, text in rotating_family(2):
+        case = aotdrag.load_case(text)
+        assert case.operation.rotary_speed > 0
+        g = {}
+        for h in (1, 3):
+            res = model.run(dataclasses.replace(case, aot_options={**case.aot_options,
+                                                                    "harmonics": h}))
+            g[h] = res.with_aot.hookload - res.base.hookload
+            assert not {"not_converged", "aot_model_fallback"} & {w.code for w in res.warnings}
+        assert 0 < g[3] < 1e-3 * model.run(case).base.hookload
+        assert g[1] == pytest.approx(g[3], rel=0.03)

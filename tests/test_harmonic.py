@@ -179,3 +179,7 @@ def test_two_tools_with_three_harmonics_keep_each_zones_mean_friction():
                            two.velocity_amplitude)
     np.testing.assert_allclose(both.mean_friction * trib,
                                hm._eq5_node_mean(bar, np.hypot(a1, a2)), rtol=1e-9, atol=1e-9)
+    # the reported velocity amplitude stays the RMS of the slips' own (peak) amplitudes
+    np.testing.assert_allclose(both.velocity_amplitude,
+                               np.hypot(one.velocity_amplitude, two.velocity_amplitude),
+                               rtol=1e-9)

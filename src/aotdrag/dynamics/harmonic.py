@@ -403,6 +403,7 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
     vel_sq = np.zeros(nn)
     f0 = None
     tools, Us, iters, ok_all, fallbacks = [], [], 0, True, []
+    eq_sq = np.zeros(nn)
     active = [(j, k, F, w) for j, (k, F, w) in enumerate(zip(nodes, forces, omegas)) if F > 0]
     for j, k, F, w in active:
         start = None if U0 is None else U0[j]
@@ -451,7 +452,8 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
         # several tools combine by the RMS rule on the amplitude of the harmonic slip with
         # the same mean friction (for one harmonic the velocity amplitude itself); the peak
         # velocity of a multi-harmonic slip would overstate its reduction
-        vel_sq += (vel if closed else _eq5_amplitude(bar, own, vel)) ** 2
+        vel_sq += vel ** 2
+        eq_sq += (vel if closed or bar.rotating else _eq5_amplitude(bar, own, vel)) ** 2
         if len(active) == 1:
             f0 = _eq5_node_mean(bar, vel) if closed else own
         inf = influence_extent(bar.s, env, k, threshold)
@@ -463,7 +465,7 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
     vel = np.sqrt(vel_sq)
     trib = _lump(np.diff(bar.s), nn - 1)
     if f0 is None:
-        f0 = _eq5_node_mean(bar, vel) if tools else np.zeros(nn)
+        f0 = _eq5_node_mean(bar, np.sqrt(eq_sq)) if tools else np.zeros(nn)
     u_bar = _mean_static(bar, f0)
     mean_t = bar.ke * np.diff(u_bar)
     first = tools[0] if tools else None
