@@ -129,3 +129,19 @@ def test_rotating_one_and_three_harmonics_agree():
             assert not {"not_converged", "aot_model_fallback"} & {w.code for w in res.warnings}
         assert 0 < g[3] < 1e-3 * model.run(case).base.hookload
         assert g[1] == pytest.approx(g[3], rel=0.03)
+
+
+@pytest.mark.parametrize("k", [2, 7])
+def test_default_model_at_rest_is_continuous_in_the_bit_depth(k):
+    """At rest the default model (one harmonic there) weights each element by its length
+    beyond the zone's edge (aot.moving_fraction): a 1e-6 m change of the bit depth moves
+    the hookload by well under a newton (whole elements switching at a threshold moved it
+    by tens of N)."""
+    case = aotdrag.load_case(family()[k][1]).replace(operation={"rop": 0.0})
+    assert case.aot_model == "harmonic" and model.default_harmonics(case.operation) == 1
+    d = case.operation.bit_depth
+    for dz in (0.0, 150.0):
+        h0, h1 = (model.run(case, bit_depth=d - dz + e).hookload for e in (0.0, 1e-6))
+        assert abs(h1 - h0) < 0.05
+    res = model.run(case)
+    assert res.with_aot.hookload > res.base.hookload      # the AOT frees the string at rest
