@@ -5,6 +5,7 @@ band assembly, the band LU against LAPACK; and the solvers' convergence flag aga
 residual it claims."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -241,8 +242,15 @@ def test_converged_means_a_small_residual(kw):
     df = hm.describing_function(bar, node, force, omega)
     if df.converged:                       # the start, closed form or H = 1 AFT
         assert df.residual <= R_TOL * force
-    res = hm.solve_tools(bar, node, force, omega, 3, eta=0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)      # a collapse says so
+        res = hm.solve_tools(bar, node, force, omega, 3, eta=0.1)
     for sol_U, tool in zip(res.U, res.tools):
+        if tool.node in res.fallbacks:
+            # collapsed: the tool took the describing function (its fundamental only)
+            np.testing.assert_allclose(sol_U[:, 0], df.U[:, 0], rtol=1e-9, atol=1e-15)
+            assert np.all(sol_U[:, 1:] == 0)
+            continue
         r = _residual(bar, sol_U, omega, 0.1, node, force)
         if tool.converged:
             assert np.linalg.norm(r) <= 2 * R_TOL * force
