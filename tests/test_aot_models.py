@@ -145,3 +145,19 @@ def test_default_model_at_rest_is_continuous_in_the_bit_depth(k):
         assert abs(h1 - h0) < 0.05
     res = model.run(case)
     assert res.with_aot.hookload > res.base.hookload      # the AOT frees the string at rest
+
+
+def test_static_peak_is_flagged_as_outside_what_was_verified(cheap_wells):
+    """With Eq. 1's static peak (mu_s > mu_d) the frequency-domain model solves U(x) with
+    mu_d, which the family showed can be 19-44 % short on tangents at slow ROP: the result
+    says so; with Coulomb friction it does not."""
+    import re
+    _name, text = family()[CHEAP[0]]
+    peak = re.sub(r"(kind: open, bottom: [0-9]+ m, diameter: [0-9.]+ in, friction: )([0-9.]+)",
+                  lambda m: f"{m.group(1)}{{static: {float(m.group(2)) + 0.08:.3f}, "
+                  f"dynamic: {m.group(2)}, v0: 0.02 m/s}}", text)
+    assert peak != text
+    res = model.run(aotdrag.load_case(peak))
+    assert "aot_model_limit" in {w.code for w in res.warnings}
+    assert "aot_model_limit" not in {w.code for w in model.run(cheap_wells[0]).warnings}
+    assert res.with_aot.hookload > res.base.hookload

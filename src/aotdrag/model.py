@@ -227,6 +227,14 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
                 f"the {case.aot_model} AOT model's frequency-domain solve did not converge "
                 "(residual above 1e-6 of the tool force); its zone and hookload gain are "
                 "not reliable"))
+        if state.get("stribeck"):
+            aot_w.append(checks.ResultWarning(
+                "aot_model_limit", None,
+                f"the {case.aot_model} AOT model with Eq. 1's static peak (mu_s > mu_d): "
+                "U(x) is solved with mu_d; on the well family it was within 2 % on 7 of 9 "
+                "wells with a static peak but 19-44 % below the coupled dynamics on the two "
+                "tangents at slow ROP, where the velocity-weakening friction amplifies the "
+                "vibration along the whole string: check with `aotdrag dynamic`"))
         if state.get("fallbacks"):
             aot_w.append(checks.ResultWarning(
                 "aot_model_fallback", None,
@@ -566,6 +574,7 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
         st["U0"] = res.U     # warm start of the next mean-field iteration
         # what the last pass's solve says about itself (the result's warnings)
         st["solve_converged"], st["fallbacks"] = bool(res.converged), list(res.fallbacks)
+        st["stribeck"] = bool(np.any(grid.mu_s > grid.mu_d) and op.axial_speed != 0)
     md_e = mesh.md_e
     vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
     env_e = np.interp(md_e, grid.md, res.envelope)

@@ -84,7 +84,7 @@ def print_summary(res, units):
 WARNING_STYLE = {"lockup": "bold red", "not_converged": "bold red", "torque_limit": "red",
                  "tension_limit": "red", "hookload_limit": "red",
                  "helical_buckling": "yellow", "sinusoidal_buckling": "yellow",
-                 "aot_model_fallback": "yellow"}
+                 "aot_model_fallback": "yellow", "aot_model_limit": "yellow"}
 
 
 def print_warnings(res, console=None):

@@ -16,7 +16,9 @@ Each check is a small pure function on arrays that returns typed
 - ``hookload_limit``: the hookload exceeds the rig's capacity;
 - ``not_converged``: the solve did not converge;
 - ``aot_model_fallback``: the AOT model fell back to a simpler one for a tool (the
-  frequency-domain model's multi-harmonic solve collapsed: the describing function used).
+  frequency-domain model's multi-harmonic solve collapsed: the describing function used);
+- ``aot_model_limit``: the case is outside what the AOT model was verified on (the
+  frequency-domain model with Eq. 1's static peak, mu_s > mu_d, on a sliding string).
 
 The effective tension is used for the tension check: it is at least the true tension
 (T_true = T_eff − p A_steel with equal inside and outside pressure), so the check is
@@ -31,7 +33,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 CODES = ("lockup", "helical_buckling", "sinusoidal_buckling", "torque_limit",
-         "tension_limit", "hookload_limit", "not_converged", "aot_model_fallback")
+         "tension_limit", "hookload_limit", "not_converged", "aot_model_fallback",
+         "aot_model_limit")
 
 #: Limit criteria of :mod:`aotdrag.analysis.limits` (the largest WOB).
 CRITERIA = ("helical", "sinusoidal", "lockup", "hookload")
