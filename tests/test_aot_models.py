@@ -149,8 +149,8 @@ def test_default_model_at_rest_is_continuous_in_the_bit_depth(k):
 
 def test_static_peak_is_flagged_as_outside_what_was_verified(cheap_wells):
     """With Eq. 1's static peak (mu_s > mu_d) the frequency-domain model solves U(x) with
-    mu_d, which the family showed can be 19-44 % short on tangents at slow ROP: the result
-    says so; with Coulomb friction it does not."""
+    mu_d, which the family showed can be 10-44 % short where the vibration reaches the
+    whole string: the result says so; with Coulomb friction it does not."""
     import re
     _name, text = family()[CHEAP[0]]
     peak = re.sub(r"(kind: open, bottom: [0-9]+ m, diameter: [0-9.]+ in, friction: )([0-9.]+)",

@@ -231,10 +231,10 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
             aot_w.append(checks.ResultWarning(
                 "aot_model_limit", None,
                 f"the {case.aot_model} AOT model with Eq. 1's static peak (mu_s > mu_d): "
-                "U(x) is solved with mu_d; on the well family it was within 2 % on 7 of 9 "
-                "wells with a static peak but 19-44 % below the coupled dynamics on the two "
-                "tangents at slow ROP, where the velocity-weakening friction amplifies the "
-                "vibration along the whole string: check with `aotdrag dynamic`"))
+                "U(x) is solved with mu_d; on 9 family wells given a static peak it was "
+                "within 2 % of the coupled dynamics on 5 but 10-44 % below on 4, where the "
+                "vibration reaches the whole string and the velocity-weakening friction "
+                "amplifies it: check with `aotdrag dynamic`"))
         if state.get("fallbacks"):
             aot_w.append(checks.ResultWarning(
                 "aot_model_fallback", None,
