@@ -161,3 +161,21 @@ def test_static_peak_is_flagged_as_outside_what_was_verified(cheap_wells):
     assert "aot_model_limit" in {w.code for w in res.warnings}
     assert "aot_model_limit" not in {w.code for w in model.run(cheap_wells[0]).warnings}
     assert res.with_aot.hookload > res.base.hookload
+
+
+def test_several_tools_are_flagged_as_outside_what_was_verified(cheap_wells):
+    """Two tools: the RMS combination of their slips was not within 5 % on every two-tool
+    well (docs/aot-models.md); the result says so, one tool does not."""
+    case = aotdrag.load_case(family()[9][1])
+    tool = next(c for c in case.string.components if c.aot is not None)
+    assert "aot_model_limit" not in {w.code for w in model.run(case).warnings}
+    text = family()[9][1].replace(
+        "  - {name: DP, length: to surface,",
+        "  - {name: DP mid, length: 1200 m, od: 4.0 in, id: 3.0 in, linear_mass: 30.26 kg/m}\n"
+        "  - {name: AOT2, length: 3.0 m, od: 4.875 in, id: 2.0 in, linear_mass: 78 kg/m,\n"
+        "     aot: {force: 15 klbf, frequency: 20.0 Hz}}\n"
+        "  - {name: DP, length: to surface,")
+    two = model.run(aotdrag.load_case(text.replace(f"frequency: {tool.aot.frequency:.1f} Hz",
+                                                   "frequency: 16.0 Hz")))
+    assert len([a for a in two.aot if a.active]) == 2
+    assert "aot_model_limit" in {w.code for w in two.warnings}

@@ -235,6 +235,14 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
                 "within 2 % of the coupled dynamics on 5 but 10-44 % below on 4, where the "
                 "vibration reaches the whole string and the velocity-weakening friction "
                 "amplifies it: check with `aotdrag dynamic`"))
+        if state.get("several"):
+            aot_w.append(checks.ResultWarning(
+                "aot_model_limit", None,
+                f"the {case.aot_model} AOT model with {len(active)} tools: each is solved at "
+                "its own frequency and their slips combined by the RMS rule; on 10 family "
+                "wells given a second tool it was within 5 % of the coupled dynamics on 7, "
+                "+6 %, -5 % and +19 % on the others (whole-string vibration): check with "
+                "`aotdrag dynamic`"))
         if state.get("fallbacks"):
             aot_w.append(checks.ResultWarning(
                 "aot_model_fallback", None,
@@ -575,6 +583,7 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
         # what the last pass's solve says about itself (the result's warnings)
         st["solve_converged"], st["fallbacks"] = bool(res.converged), list(res.fallbacks)
         st["stribeck"] = bool(np.any(grid.mu_s > grid.mu_d) and op.axial_speed != 0)
+        st["several"] = len(res.tools) > 1
     md_e = mesh.md_e
     vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
     env_e = np.interp(md_e, grid.md, res.envelope)
