@@ -86,15 +86,16 @@ def models(case) -> dict:
     return row
 
 
-def run_family(cache_path: Path, n=22, seed=11):
-    """References cached per well (keyed by the case text); the models re-run every time
-    (seconds), so a change of a model needs no new dynamics."""
+def cached_rows(wells, cache_path: Path, load) -> dict:
+    """For each (name, yaml_text) of ``wells``: the reference, cached in ``cache_path``
+    per well (keyed by the case text, written atomically after each new one, so an
+    interrupted run keeps what it finished), and the models, re-run every time (seconds),
+    so a change of a model needs no new dynamics. ``load(name, text)`` builds the case."""
     cache = json.loads(cache_path.read_text()) if cache_path.exists() else {}
-    wells = [*family(n, seed)] + ([("case study", CASE.read_text())] if seed == 11 else [])
     out = {}
     for name, text in wells:
         key = hashlib.sha1(text.encode()).hexdigest()[:12]
-        case = aotdrag.load_case(text) if name != "case study" else aotdrag.load_case(CASE)
+        case = load(name, text)
         t0 = time.perf_counter()
         ref = cache.get(name, {})
         if ref.get("text_key") != key:
@@ -107,6 +108,13 @@ def run_family(cache_path: Path, n=22, seed=11):
         out[name] = {**ref, **models(case)}
         print(f"{name}: {time.perf_counter() - t0:.1f} s", flush=True)
     return out
+
+
+def run_family(cache_path: Path, n=22, seed=11):
+    """The slide family (and, for the default seed, the case study): :func:`cached_rows`."""
+    wells = [*family(n, seed)] + ([("case study", CASE.read_text())] if seed == 11 else [])
+    return cached_rows(wells, cache_path, lambda name, text: aotdrag.load_case(
+        CASE if name == "case study" else text))
 
 
 def table(rows):

@@ -20,11 +20,8 @@ the case) and the reference's compare_depth (all its runs), as cached.
 from __future__ import annotations
 
 import argparse
-import hashlib
-import json
 import os
 import sys
-import time
 from pathlib import Path
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
@@ -38,7 +35,7 @@ ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT.parent / "tests"))
 import bench_harmonic
-from bench_harmonic import CASE, models, reference
+from bench_harmonic import CASE
 from well_family import rotating_family
 
 #: the AOT models compared: column name -> (aot_model kind, options)
@@ -57,23 +54,9 @@ def case_study(rpm: float) -> tuple[str, str]:
 def run_family(cache_path: Path, n=6, seed=21, case_rpm=()):
     """References cached per well (keyed by the case text); the models re-run every time."""
     bench_harmonic.MODELS = MODELS          # models() reads the module's table of models
-    cache = json.loads(cache_path.read_text()) if cache_path.exists() else {}
-    out = {}
-    for name, text in [*rotating_family(n, seed), *(case_study(r) for r in case_rpm)]:
-        key = hashlib.sha1(text.encode()).hexdigest()[:12]
-        case = aotdrag.load_case(text, base_dir=CASE.parent)
-        t0 = time.perf_counter()
-        ref = cache.get(name, {})
-        if ref.get("text_key") != key:
-            ref = {**reference(case), "text_key": key}
-            cache[name] = ref
-            cache_path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = cache_path.with_suffix(".tmp")
-            tmp.write_text(json.dumps(cache, indent=1, default=float))
-            tmp.replace(cache_path)
-        out[name] = {**ref, **models(case)}
-        print(f"{name}: {time.perf_counter() - t0:.1f} s", flush=True)
-    return out
+    wells = [*rotating_family(n, seed), *(case_study(r) for r in case_rpm)]
+    return bench_harmonic.cached_rows(
+        wells, cache_path, lambda _name, text: aotdrag.load_case(text, base_dir=CASE.parent))
 
 
 def table(rows):

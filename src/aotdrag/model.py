@@ -534,9 +534,8 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
         full = harmonic.bar_from_elements(grid.h, grid.ea, grid.mass, grid.contact_force,
                                           grid.mu_s, grid.mu_d, grid.v0, op.axial_speed,
                                           mu_ref=grid.mu_ref, v_rot=v_rot)
-        trib = np.zeros(grid.h.size + 1)
-        trib[:-1] += 0.5 * grid.h
-        trib[1:] += 0.5 * grid.h
+        from .dynamics.string import node_lumps
+        trib = node_lumps(grid.h, grid.contact_force)[0]
         res.mean_friction = mean_friction(full, res.U[0], active[0].omega, eta) / trib
     return res, grid
 
@@ -549,20 +548,6 @@ def _pass_eta(options):
     102 -> 41 ms, the family's gains unchanged to 0.05 %)."""
     eta = float(options.get("eta") or HARMONIC_ETA)
     return eta if options.get("_U0") is not None else 4.0 * eta
-
-
-def _node_coefficient_change(grid, mean_friction):
-    """Reduction of the axial coefficient per grid node: the node's period-mean relative
-    friction over its lumped normal force (the rule of
-    :func:`aotdrag.dynamics.string.simulate` for ``mu_effective``)."""
-    h, fn = grid.h, grid.contact_force
-    trib, normal = np.zeros(h.size + 1), np.zeros(h.size + 1)
-    for side in (slice(None, -1), slice(1, None)):
-        trib[side] += 0.5 * h
-        normal[side] += 0.5 * fn * h
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(normal > 0, mean_friction * trib / np.where(normal > 0, normal, 1.0),
-                        0.0)
 
 
 def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, info):
@@ -591,7 +576,9 @@ def _harmonic_friction(mesh, op, base, tools, model, options, mu_ax0, mu_t0, inf
         # several harmonics: the slip is no sinusoid, so Eq. 5 at its peak velocity is not
         # its mean; take the solver's own period mean of Eq. 1 along the synthesised slip,
         # per node over the node's lumped normal force, as the dynamics' coupling does
-        change = np.interp(md_e, grid.md, _node_coefficient_change(grid, res.mean_friction))
+        from .dynamics.string import coefficient_change
+        change = np.interp(md_e, grid.md, coefficient_change(grid.h, grid.contact_force,
+                                                             res.mean_friction))
         mu_ax, mu_t = np.where(fn > 0, mu_ax0 - change, mu_ax0), mu_t0
         if op.rotary_speed > 0:        # the torque: the rotating average at that amplitude
             mu_t = _averaged_with_rotation(op.axial_speed, vel_e,

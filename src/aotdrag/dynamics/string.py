@@ -85,7 +85,8 @@ from ..errors import InputError
 from .envelope import DEFAULT_THRESHOLD, influence_extent
 from .periodic import AxialProblem, run_periodic
 
-__all__ = ["AxialGrid", "StringDynamics", "ToolResponse", "axial_grid", "simulate"]
+__all__ = ["AxialGrid", "StringDynamics", "ToolResponse", "axial_grid",
+           "coefficient_change", "node_lumps", "simulate"]
 
 #: Elements per shortest excitation wavelength for the default element length.
 ELEMENTS_PER_WAVELENGTH = 40
@@ -132,6 +133,31 @@ class AxialGrid:
 def _segment_nodes(a, b, target):
     k = max(1, math.ceil((b - a) / target - 1e-9))
     return a + (b - a) * np.arange(1, k + 1) / k
+
+
+def node_lumps(h, contact_force):
+    """Tributary length (m) and lumped normal force (N) per node: half of each element
+    (length h, m; wall contact force f_n, N/m) to each of its two nodes."""
+    h = np.asarray(h, float)
+    trib, normal = np.zeros(h.size + 1), np.zeros(h.size + 1)
+    for side in (slice(None, -1), slice(1, None)):
+        trib[side] += 0.5 * h
+        normal[side] += 0.5 * np.asarray(contact_force, float) * h
+    return trib, normal
+
+
+def coefficient_change(h, contact_force, mean_friction):
+    """Reduction of the axial friction coefficient per node (-) from the period-mean
+    relative friction per node (N/m of tributary length, + along MD, Eq. 2 averaged over
+    the period): the node's mean friction over its own lumped normal force, the bound the
+    kernel used (0 where the node has no contact). Averaged onto the elements by the
+    caller: dividing an element mean by the element's f_n instead blows up beside a blade's
+    point contact, where a 0.25 m element with little contact sits next to one carrying
+    the blade."""
+    trib, normal = node_lumps(h, contact_force)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(normal > 0, mean_friction * trib / np.where(normal > 0, normal, 1.0),
+                        0.0)
 
 
 def axial_grid(md, h, ea, mass, contact_force, mu_s, mu_d, v0, mu_ref, tool_mds,
@@ -494,17 +520,7 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
     mean_f = r.mean_friction
     mean_fe = 0.5 * (mean_f[1:] + mean_f[:-1])
     mean_t = r.mean_tension_change
-    # The coefficient change per node is the node's mean friction over the node's own lumped
-    # normal force (the bound the kernel used), then averaged onto the elements: dividing the
-    # element mean by the element's f_n instead blows up beside a blade's point contact,
-    # where a 0.25 m element with little contact sits next to one carrying the blade.
-    trib = np.zeros(len(grid.h) + 1)
-    normal = np.zeros(len(grid.h) + 1)
-    for side in (slice(None, -1), slice(1, None)):
-        trib[side] += 0.5 * grid.h
-        normal[side] += 0.5 * fnn * grid.h
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(normal > 0, mean_f * trib / np.where(normal > 0, normal, 1.0), 0.0)
+    ratio = coefficient_change(grid.h, fnn, mean_f)
     mu_eff = np.where(fnn > 0, grid.mu_ref - 0.5 * (ratio[1:] + ratio[:-1]), grid.mu_ref)
     env = r.envelope
     nodes = problem.tool_nodes
