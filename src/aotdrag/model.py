@@ -480,12 +480,13 @@ def default_harmonics(op) -> int:
     return HARMONIC_HARMONICS if (op.axial_speed != 0 or op.rotary_speed > 0) else 1
 
 
-def harmonic_grid(mesh, contact_force, mu_reference, tools, harmonics):
+def harmonic_grid(mesh, contact_force, mu_reference, tools, harmonics, v_rot=None):
     """The frequency domain's axial grid (:func:`aotdrag.dynamics.string.axial_grid`):
     near-uniform elements of 1/:data:`HARMONIC_ELEMENTS_PER_WAVELENGTH` of the shortest
-    wavelength of the highest harmonic (for one harmonic a sixth of the fundamental's),
-    a node at each tool, and per element the mass,
-    compliance and friction capacity of the mesh over the same span."""
+    wavelength 2 pi c/(H omega) (m) of the highest harmonic (for one harmonic a sixth of
+    the fundamental's), a node at each tool, and per element the mass, compliance,
+    friction capacity and surface speed of rotation ``v_rot`` (m/s per mesh element, or
+    None) of the mesh over the same span, as the time domain regrids them."""
     from .dynamics.string import axial_grid
     c = float(np.min(np.sqrt(np.asarray(mesh.ea, float) / np.asarray(mesh.mass, float))))
     omega = max(a.omega for a in tools)
@@ -495,13 +496,8 @@ def harmonic_grid(mesh, contact_force, mu_reference, tools, harmonics):
     per = HARMONIC_ELEMENTS_PER_WAVELENGTH * (6 if int(harmonics) == 1 else int(harmonics))
     h = 2 * np.pi * c / omega / per
     return axial_grid(mesh.md, mesh.h, mesh.ea, mesh.mass, contact_force, mesh.mu_s,
-                      mesh.mu_d, mesh.v0, mu_reference, [a.md for a in tools], h)
-
-
-def _length_mean(md, h, values, md_new):
-    """Length-weighted mean of per-element ``values`` over the elements of ``md_new``."""
-    cum = np.concatenate([[0.0], np.cumsum(np.asarray(values, float) * h)])
-    return np.diff(np.interp(md_new, md, cum)) / np.diff(md_new)
+                      mesh.mu_d, mesh.v0, mu_reference, [a.md for a in tools], h,
+                      v_rot=v_rot)
 
 
 def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONICS,
@@ -514,11 +510,10 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
     from .dynamics import harmonic
     mu_ref, _ = base_friction(mesh, op) if mu_reference is None else (mu_reference, None)
     active = [a for a in tools if a.force > 0]
-    grid = harmonic_grid(mesh, contact_force, mu_ref, active, harmonics)
-    v_rot = None
-    if op.rotary_speed > 0:
-        v_rot = _length_mean(mesh.md, mesh.h, op.rotary_speed * 0.5 * mesh.contact_od,
-                             grid.md)
+    grid = harmonic_grid(mesh, contact_force, mu_ref, active, harmonics,
+                         v_rot=op.rotary_speed * 0.5 * mesh.contact_od
+                         if op.rotary_speed > 0 else None)
+    v_rot = grid.v_rot
     eta = HARMONIC_ETA if eta is None else float(eta)
     # U(x) from kinetic Coulomb friction (mu_d): the tool's velocity amplitude is tens of
     # V0 over its zone, so Eq. 1's static peak acts only at the instants of reversal, and
