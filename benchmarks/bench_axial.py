@@ -114,7 +114,7 @@ def _setup(n_nodes):
 
 def _stats(n):
     return (np.full(n, np.inf), np.full(n, -np.inf), np.zeros(n), np.full(n, np.inf),
-            np.full(n, -np.inf), np.zeros(n), np.zeros(n))
+            np.full(n, -np.inf), np.zeros(n), np.zeros(n), np.zeros(n))
 
 
 def bench_kernel(n_nodes, node_steps=2e8, full=False):
@@ -122,7 +122,8 @@ def bench_kernel(n_nodes, node_steps=2e8, full=False):
     steps = max(10, int(node_steps / n_nodes))
     st = _stats(n_nodes)
     state = (a["u"], a["v"])
-    nodes = (a["cf"], a["free"], a["dvs"], a["bs"], a["bd"], a["bx"], a["iv0"])
+    nodes = (a["cf"], a["free"], a["dvs"], a["bs"], a["bd"], a["bx"], a["iv0"],
+             np.zeros(n_nodes), np.ones(n_nodes))
     tools = (np.array([n_nodes // 2]), np.array([1e4]), np.array([400.0]), np.zeros(1))
     advance_period(0, full, state, nodes, a["ke"], tools, 0.0, 0.0, 0.0, dt, 2, st)  # warm
     best = math.inf

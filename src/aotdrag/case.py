@@ -23,7 +23,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 
 from . import guards
 from .aot import MODELS as AOT_MODELS
-from .case_mud import FluidIn, rheology_of
+from .case_mud import DampingIn, FluidIn, damping_of, rheology_of
 from .case_trajectory import Q, TrajectoryIn, survey_of, tortuosity_of
 from .case_trajectory import Strict as _Strict
 from .catalog import CLASSES
@@ -253,6 +253,7 @@ class CaseIn(_Strict):
     broomstick: BroomstickIn | None = None
     limits: LimitsIn | None = None
     rig: RigIn | None = None
+    damping: DampingIn | Literal["recommended", "off"] | None = None
     notes: Any = None
 
     @model_validator(mode="after")
@@ -311,6 +312,12 @@ class Case:
         if kind in ("averaged", "wicks"):
             out["constants"] = "shipped" if o.get("constants") is None else "case"
         return out
+
+    @property
+    def damping(self):
+        """``damping:`` (:class:`~aotdrag.dynamics.damping.Damping`, in ``aot_options`` so
+        that the AOT model and the dynamics read the same) or None: friction only."""
+        return (self.aot_options or {}).get("damping")
 
     @property
     def has_active_aot(self) -> bool:
@@ -572,13 +579,16 @@ def _build(raw: CaseIn, doc, where: _Where, base_dir) -> Case:
                  "stop": None if b.stop is None else q(b.stop, "length", "broomstick", "stop"),
                  "step": q(b.step, "length", "broomstick", "step"),
                  "friction_factors": b.friction_factors}
+    damping = damping_of(raw.damping, q, mud, fluid_density,
+                         None if raw.rig is None else raw.rig.lines)
     return Case(name=raw.name, survey=survey, wellbore=wellbore, string=string,
                 fluid_density=fluid_density, operation=operation, model=raw.model.string,
                 element_length=element_length, aot_model=am.kind,
                 aot_options={"factor": am.factor, "profile": am.profile, "cut": am.cut,
                              "constants": _constants(am.constants, base_dir, where),
                              **{k: v for k, v in (("harmonics", am.harmonics),
-                                                  ("eta", am.eta)) if v is not None}},
+                                                  ("eta", am.eta), ("damping", damping))
+                                if v is not None}},
                 broomstick=broom, rig=None if raw.rig is None else Rig(**raw.rig.model_dump()),
                 mud=mud, source=source, warnings=tuple(warnings),
                 tortuosity=tortuosity_of(raw.trajectory, q),

@@ -9,13 +9,15 @@ rheology for the viscous drag on trips (:mod:`aotdrag.tnd.viscous`), read into S
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
+
+from pydantic import BeforeValidator
 
 from .case_trajectory import Q
 from .case_trajectory import Strict as _Strict
 from .errors import InputError
 from .tnd.viscous import RHEOLOGIES, Rheology
-from .units import consistency_to_si
+from .units import bool_input, consistency_to_si
 
 #: The keys each rheology needs.
 NEEDS = {"newtonian": ("viscosity",), "bingham": ("pv", "yp"), "power_law": ("n", "k")}
@@ -73,4 +75,55 @@ def rheology_of(raw: FluidIn, q, path) -> Rheology | None:
         raise InputError(exc.message, (exc.field or "mud").replace("mud", path, 1)) from None
 
 
-__all__ = ["NEEDS", "FluidIn", "rheology_of"]
+class DampingIn(_Strict):
+    """``damping:`` damping beyond friction (docs/case-file.md; all off by default)."""
+    mud: Annotated[bool, BeforeValidator(bool_input)] = False
+    viscosity: Q | None = None
+    tool_joint_force: Q | None = None
+    joint_spacing: Q | None = None
+    hook: Annotated[bool, BeforeValidator(bool_input)] = False
+    hook_stiffness: Q | None = None
+    line_diameter: Q | None = None
+    line_length: Q | None = None
+    derrick_stiffness: Q | None = None
+
+
+#: ``damping: recommended``: the three terms on with their documented values.
+RECOMMENDED = {"mud": True, "tool_joint_force": "200 N", "hook": True}
+
+
+def damping_of(raw, q, rheology, fluid_density, rig_lines):
+    """The :class:`~aotdrag.dynamics.damping.Damping` of a ``damping:`` block (a
+    :class:`DampingIn`, ``"recommended"``, ``"off"`` or None: None for off). ``q(value,
+    kind, *path)`` converts to SI naming the field; ``rig_lines`` from ``rig.lines``."""
+    from .dynamics.damping import RECOMMENDED_JOINT_FORCE, Damping
+    if raw is None or raw == "off":
+        return None
+    if raw == "recommended":
+        return Damping(mud=True, rheology=rheology, fluid_density=fluid_density,
+                       joint_force=RECOMMENDED_JOINT_FORCE, hook=True,
+                       **({} if rig_lines is None else {"lines": int(rig_lines)}))
+    kw = {}
+    for key, attr, kind in (("viscosity", "viscosity", "viscosity"),
+                            ("tool_joint_force", "joint_force", "force"),
+                            ("joint_spacing", "joint_spacing", "length"),
+                            ("hook_stiffness", "hook_stiffness", "linear_weight"),
+                            ("line_diameter", "line_diameter", "length"),
+                            ("line_length", "line_length", "length"),
+                            ("derrick_stiffness", "derrick_stiffness", "linear_weight")):
+        value = getattr(raw, key)
+        if value is not None:
+            kw[attr] = q(value, kind, "damping", key)
+    if rig_lines is not None:
+        kw["lines"] = int(rig_lines)
+    try:
+        return Damping(mud=raw.mud, hook=raw.hook, rheology=rheology,
+                       fluid_density=fluid_density, **kw)
+    except InputError as exc:
+        key = {"joint_force": "tool_joint_force"}.get(exc.field.split(".")[-1],
+                                                      exc.field.split(".")[-1])
+        raise InputError(exc.message.replace("joint_force", "tool_joint_force"),
+                         f"damping.{key}") from None
+
+
+__all__ = ["NEEDS", "RECOMMENDED", "DampingIn", "FluidIn", "damping_of", "rheology_of"]

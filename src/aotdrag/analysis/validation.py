@@ -267,7 +267,7 @@ def compare_depth(case, bit_depth=None, element_length=None, variants=None, prog
     fixed = fixed_point(
         partial(_dynamics_pass, mesh, op, base.mu_axial,
                 {"element_length": element_length, "progress": progress,
-                 "solver": solver or dynamics_solver()}),
+                 "solver": solver or dynamics_solver(), "damping": case.damping}),
         partial(_tnd_with_dynamics, case, mesh, op, base.mu_axial), base.contact_force,
         base.hookload, CouplingSettings(int(coupled_iterations), coupled_tol))
     dyn, dyn_tnd = fixed.passes[0], fixed.solved[0]

@@ -69,9 +69,22 @@ This module is the compiled kernel (:func:`advance_period`) and the lumping of t
 quantities it needs (:func:`node_friction`).  The problem set-up and the periodic driver
 shared by the straight bar and the case mesh are in :mod:`aotdrag.dynamics.periodic`.
 
+Viscous damping and the hook
+----------------------------
+A linear damping force -c_i u'_i per node (the mud's shear, :mod:`aotdrag.dynamics.damping`)
+is integrated by the trapezoidal rule on the half-step velocities,
+``m (v^{n+1/2} - v^{n-1/2}) = dt (F - Ku - c (v^{n-1/2} + v^{n+1/2})/2) + friction``:
+with ``a = c dt / (2 m)`` the predictor is ``v* = [(1 - a) v^{n-1/2} + dt/m (F - Ku) +
+dvs] / (1 + a)`` and the friction projection uses the bounds divided by ``1 + a``, which
+is the exact implicit solution of the combined law (the slip ``w`` solves ``w + b/(1+a)
+sgn w = V*``).  Unconditionally stable, so the CFL step is unchanged; its dissipation per
+step is exactly ``c dt ((v^{n-1/2} + v^{n+1/2})/2)^2``.  The hook is a spring ``k_top``
+from node 0 to ground (``Np[0] = k_top u_0``) with the block's mass lumped on node 0.
+
 Energy: per period, the excitation work ``sum F_e(t^n) dt (v^{n-1/2}+v^{n+1/2})/2`` and
-the relative-friction work (same quadrature) balance the change of the discrete energy
-exactly; in the periodic regime the excitation work equals the friction dissipation.
+the relative-friction and viscous work (same quadrature) balance the change of the discrete
+energy (incl. the hook spring's) exactly; in the periodic regime the excitation work
+equals the friction plus the viscous dissipation.
 """
 
 from __future__ import annotations
@@ -170,10 +183,10 @@ def _project(Vs, bs, bd, bx, iv0, vreg, vr, mode):
 
 @njit(inline="always", error_model="numpy", fastmath=False)
 def _nodes(mode, full, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vr, vreg, rop,
-           dt, umin, umax, usum, vmin, vmax, fsum, wsum):
+           dt, umin, umax, usum, vmin, vmax, fsum, wsum, dmp, vsum):
     for i in range(nn):
         vo = v[i]
-        Vs = rop + vo + cf[i] * (Np[i + 1] - Np[i] + fext[i]) + dvs[i]
+        Vs = rop + vo * dmp[i] + cf[i] * (Np[i + 1] - Np[i] + fext[i]) + dvs[i]
         Vn = _project(Vs, bs[i], bd[i], bx[i], iv0[i], vreg, vr[i], mode)
         vn = (Vn - rop) * free[i]
         v[i] = vn
@@ -185,13 +198,17 @@ def _nodes(mode, full, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vr, v
         if full:
             vmin[i] = min(vmin[i], vn)
             vmax[i] = max(vmax[i], vn)
-            df = (Vn - Vs + dvs[i]) * free[i]
+            # impulses per mass of the undamped update: (1 + a) times the scaled ones
+            sc = 2.0 / (1.0 + dmp[i])
+            df = (Vn - Vs + dvs[i]) * free[i] * sc
             fsum[i] += df
             wsum[i] += df * (vo + vn)
+            vsum[i] += (sc - 1.0) * (vo + vn) * (vo + vn) * 0.5
 
 
 @njit(cache=True, error_model="numpy", fastmath=False)
-def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nsteps, stats):
+def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nsteps, stats,
+                   ktop=0.0):
     """Advance the bar ``nsteps`` central-difference steps from time ``t0`` (in place).
 
     Parameters (arrays per node have n+1 entries, per element n)
@@ -201,26 +218,29 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
         speed ``vr``, always sliding) without / with Eq. 1.
     full : also accumulate vmin, vmax, fsum, wsum (the statistics period).
     state : ``(u, v)``: displacement (m) and half-step velocity (m/s) per node, updated.
-    nodes : ``(cf, free, dvs, bs, bd, bx, iv0, vr)`` per node (:class:`NodeFriction`):
+    nodes : ``(cf, free, dvs, bs, bd, bx, iv0, vr, dmp)`` per node (:class:`NodeFriction`):
         cf = dt/m_i, free (1.0 or 0.0), dvs = dt mu_ref N_i/m_i, bs = dt mu_s N_i/m_i,
         bd = dt mu_d N_i/m_i, bx = dt (mu_s - mu_d) N_i/m_i, iv0 = 1/V0, vr = surface
-        speed of rotation (m/s; read by modes 4, 5 only).
+        speed of rotation (m/s; read by modes 4, 5 only), dmp = (1 - a_i)/(1 + a_i) with
+        a_i = c_i dt / (2 m_i) of the node's viscous damping c_i (N s/m); cf, dvs, bs,
+        bd, bx are then divided by 1 + a_i (module docstring, "Viscous damping").
     ke : EA/h per element, N/m.
     tools : ``(aot_nodes, force, omega, phase)``: tool j adds force[j] sin(omega[j] t +
         phase[j]) at node aot_nodes[j] (tools may share a node and differ in frequency).
     rop : steady slip velocity, m/s.   vreg : regularisation speed, m/s (modes 2, 3).
     t0, dt, nsteps : start time (s), time step (s), number of steps.
-    stats : ``(umin, umax, usum, vmin, vmax, fsum, wsum)`` per node, updated (min/max/sums
-        over the steps).
+    stats : ``(umin, umax, usum, vmin, vmax, fsum, wsum, vsum)`` per node, updated
+        (min/max/sums over the steps; vsum: the viscous dissipation per node mass, J/kg).
+    ktop : stiffness of a spring from the top node to ground (the hook), N/m (0: none).
 
     Returns
     -------
     The excitation work over the steps, J.
     """
     u, v = state
-    cf, free, dvs, bs, bd, bx, iv0, vr = nodes
+    cf, free, dvs, bs, bd, bx, iv0, vr, dmp = nodes
     aot_nodes, aot_force, aot_omega, aot_phase = tools
-    umin, umax, usum, vmin, vmax, fsum, wsum = stats
+    umin, umax, usum, vmin, vmax, fsum, wsum, vsum = stats
     nn = u.shape[0]
     ne = ke.shape[0]
     Np = np.zeros(ne + 2)
@@ -230,6 +250,7 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
     work = 0.0
     for step in range(nsteps):
         t = t0 + step * dt
+        Np[0] = ktop * u[0]             # the hook's spring on the top node (0: none)
         for e in range(ne):
             Np[e + 1] = ke[e] * (u[e + 1] - u[e])
         for j in range(na):
@@ -244,56 +265,56 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
             if full:
                 _nodes(0, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
             else:
                 _nodes(0, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
         elif mode == 1:
             if full:
                 _nodes(1, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
             else:
                 _nodes(1, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
         elif mode == 2:
             if full:
                 _nodes(2, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
             else:
                 _nodes(2, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
         elif mode == 3:
             if full:
                 _nodes(3, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
             else:
                 _nodes(3, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
         elif mode == 4:
             if full:
                 _nodes(4, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
             else:
                 _nodes(4, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
         else:
             if full:
                 _nodes(5, True, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
             else:
                 _nodes(5, False, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx,
                        iv0, vr, vreg, rop, dt, umin, umax, usum, vmin, vmax, fsum,
-                       wsum)
+                       wsum, dmp, vsum)
         vnew = 0.0
         for j in range(na):
             vnew += fj[j] * v[aot_nodes[j]]
@@ -325,6 +346,7 @@ class NodeFriction:
     mode: int
     vreg: float
     vr: np.ndarray | None = None
+    dmp: np.ndarray | None = None
 
     @property
     def rotating(self) -> bool:
@@ -334,21 +356,36 @@ class NodeFriction:
     def kernel(self) -> tuple:
         """The ``nodes`` tuple of :func:`advance_period`."""
         vr = np.zeros_like(self.cf) if self.vr is None else self.vr
-        return (self.cf, self.free, self.dvs, self.bs, self.bd, self.bx, self.iv0, vr)
+        dmp = np.ones_like(self.cf) if self.dmp is None else self.dmp
+        return (self.cf, self.free, self.dvs, self.bs, self.bd, self.bx, self.iv0, vr, dmp)
+
+    @property
+    def damped(self) -> np.ndarray:
+        """1 + a per node (a = c dt / 2m of the viscous damping; ones without)."""
+        return np.ones_like(self.cf) if self.dmp is None else 2.0 / (1.0 + self.dmp)
 
 
 def node_friction(dt, h, mass_per_length, f_n, mu_s, mu_d, mu_ref, v0, free, stribeck,
-                  v_reg=None, v_rot=None) -> NodeFriction:
+                  v_reg=None, v_rot=None, damping=None, top_mass=0.0) -> NodeFriction:
     """Lumped (half of each element to each end node) mass and Eq. 2 friction bounds per
     node for the explicit step ``dt`` (s). Element arrays (n): h (m), mass_per_length
     (kg/m), f_n (N/m), mu_s, mu_d, mu_ref = mu(ROP) (-), v0 (m/s); ``free`` per node
     (1 free, 0 fixed). ``stribeck``: mu_s != mu_d somewhere; ``v_reg`` (m/s) selects the
     regularised kernel instead of the exact Coulomb projection; ``v_rot`` (m/s, per
     element, >= 0) the rotating kernel, with the surface speed lumped per node by length
-    like v0 (``sum v_rot h / 2`` over the tributary length)."""
+    like v0 (``sum v_rot h / 2`` over the tributary length).  ``damping``: viscous damping
+    per unit length per element (N s/m per m; lumped ``sum c h / 2``), None for none;
+    ``top_mass``: a mass (kg) added to node 0 (the travelling block)."""
     m = lump(mass_per_length * h)
+    m[0] += float(top_mass)
     trib = lump(h)
-    cf = dt / m
+    dmp = None
+    scale = 1.0
+    if damping is not None:
+        a = 0.5 * dt * lump(np.asarray(damping, dtype=float) * h) / m * free
+        dmp = (1.0 - a) / (1.0 + a)
+        scale = 1.0 / (1.0 + a)
+    cf = dt / m * scale
     bs = cf * lump(mu_s * f_n * h) * free
     bd = cf * lump(mu_d * f_n * h) * free
     dvs = cf * lump(mu_ref * f_n * h) * free
@@ -359,7 +396,7 @@ def node_friction(dt, h, mass_per_length, f_n, mu_s, mu_d, mu_ref, v0, free, str
                              "friction smooth)", "v_reg")
         vr = lump(np.asarray(v_rot, dtype=float) * h) / trib
         mode = _MODE_ROT_STRIBECK if stribeck else _MODE_ROT
-        return NodeFriction(m, trib, cf, bs, bd, bs - bd, dvs, iv0, free, mode, 0.0, vr)
+        return NodeFriction(m, trib, cf, bs, bd, bs - bd, dvs, iv0, free, mode, 0.0, vr, dmp)
     if v_reg is None:
         mode, vreg = (_MODE_STRIBECK if stribeck else _MODE_EXACT), 0.0
     else:
@@ -367,4 +404,4 @@ def node_friction(dt, h, mass_per_length, f_n, mu_s, mu_d, mu_ref, v0, free, str
         if not vreg > 0:
             raise InputError("v_reg must be > 0 (or None)", "v_reg")
         mode = _MODE_REG_STRIBECK if stribeck else _MODE_REG
-    return NodeFriction(m, trib, cf, bs, bd, bs - bd, dvs, iv0, free, mode, vreg)
+    return NodeFriction(m, trib, cf, bs, bd, bs - bd, dvs, iv0, free, mode, vreg, None, dmp)

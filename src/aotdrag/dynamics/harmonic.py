@@ -141,7 +141,8 @@ DF_OPTIONS = DescribingFunctionOptions()
 # --------------------------------------------------------------------------------------
 
 def bar_from_elements(h, ea, mass_per_length, f_n, mu_s, mu_d, v0=None, rop=0.0,
-                      mu_ref=None, top="fixed", bottom="free", v_rot=None) -> HarmonicBar:
+                      mu_ref=None, top="fixed", bottom="free", v_rot=None, damping=None,
+                      hook=None) -> HarmonicBar:
     """Node quantities of the axial problem from element arrays (surface -> bit).
 
     Parameters
@@ -155,9 +156,17 @@ def bar_from_elements(h, ea, mass_per_length, f_n, mu_s, mu_d, v0=None, rop=0.0,
     v_rot : surface speed of rotation per element, m/s (default 0). With rotation the axial
         friction is P w / sqrt(w^2 + v_rot^2) (the friction vector opposes the total slip),
         smooth, and solved by the AFT path with that law.
+    damping : linear viscous damping per unit length per element, N s/m per m (None:
+        none), lumped like the mass; the term i k omega c U_k of the balance.
+    hook : ``(k, M)`` with ``top="hook"``: node 0 free on a spring k (N/m) with the
+        block's mass M (kg): its dynamic stiffness k - M (k omega)^2 (as the time domain's
+        :class:`~aotdrag.dynamics.periodic.Bar`).
     """
     from ..friction import coefficient
-    bar = bar_elements(h, ea, mass_per_length, f_n, mu_s, mu_d, v0, top, bottom)
+    if (top == "hook") != (hook is not None):
+        raise InputError("a hook spring (k, M) goes with top='hook'", "top")
+    bar = bar_elements(h, ea, mass_per_length, f_n, mu_s, mu_d, v0,
+                       "free" if top == "hook" else top, bottom)
     h, ea, rho_a, fn, mus, mud, v0e = bar.h, bar.ea, bar.mass, bar.f_n, bar.mu_s, bar.mu_d, \
         bar.v0
     n, free = bar.n, bar.free
@@ -166,7 +175,14 @@ def bar_from_elements(h, ea, mass_per_length, f_n, mu_s, mu_d, v0=None, rop=0.0,
         mu_ref = coefficient(rop, mus, mud, v0e)
     mref = per_element(mu_ref, n, "mu_ref")
     trib = lump(h)
-    return HarmonicBar(ke=ea / h, m=lump(rho_a * h), p_s=lump(mus * fn * h) * free,
+    m = lump(rho_a * h)
+    k_top = 0.0
+    if hook is not None:
+        m[0] += float(hook[1])
+        k_top = float(hook[0])
+    c = None if damping is None or not np.any(np.asarray(damping, float) > 0) else \
+        lump(per_element(damping, n, "damping") * h) * free
+    return HarmonicBar(ke=ea / h, m=m, c=c, k_top=k_top, p_s=lump(mus * fn * h) * free,
                        p_d=lump(mud * fn * h) * free, p_ref=lump(mref * fn * h) * free,
                        v0=lump(v0e * h) / trib, free=free, rop=rop,
                        s=np.concatenate([[0.0], np.cumsum(h)]),
@@ -249,19 +265,22 @@ def describing_function(bar: HarmonicBar, node: int, force: float, omega: float,
     if U0 is not None:
         deltas = deltas[-1:]          # warm start (e.g. the next mean-field iteration)
     mdiag = -omega * omega * bar.m
+    mdiag[0] += bar.k_top                  # the hook: dynamic stiffness k - M omega^2
+    cw = None if bar.c is None else omega * bar.c      # viscous damping: i omega c
     r_tol = R_TOL * abs(float(force))
     state = {"delta2": deltas[0] ** 2}
 
     def evaluate(x, alpha):
         return df_eval(x, float(omega), p, float(bar.rop), state["delta2"], float(gain), KINK,
-                       bar.ke, bar.free, mdiag, int(node), float(alpha * force), False)[0]
+                       bar.ke, bar.free, mdiag, int(node), float(alpha * force), False,
+                       cw)[0]
 
     def newton(x, alpha, step_tol, res_tol):
         # the damped Newton of harmonic_base._newton, compiled whole
         return df_newton(np.ascontiguousarray(x, dtype=float), float(omega), p,
                          float(bar.rop), state["delta2"], float(gain), KINK, bar.ke,
                          bar.free, mdiag, int(node), float(alpha * force), float(u_ref),
-                         float(step_tol), int(max_iter), float(res_tol))
+                         float(step_tol), int(max_iter), float(res_tol), cw)
 
     x0 = np.zeros(2 * nn) if U0 is None else np.column_stack(
         [np.real(U0[:, 0]), np.imag(U0[:, 0])]).ravel()
@@ -325,11 +344,12 @@ class HarmonicResult(AxialResponse):
 def _mean_static(bar: HarmonicBar, f0: np.ndarray) -> np.ndarray:
     """Mean displacement: K u_bar = f_bar with the fixed nodes held (0 if nothing holds)."""
     nn = bar.n_nodes
-    if np.all(bar.free == 1):
+    if np.all(bar.free == 1) and not bar.k_top > 0:
         return np.zeros(nn)            # a bar free at both ends has no static mean state
     ab = np.zeros((3, nn))                    # K in banded form, held nodes identity
     ab[1, :-1] += bar.ke
     ab[1, 1:] += bar.ke
+    ab[1, 0] += bar.k_top                     # the hook's spring
     ab[1] = np.where(bar.free == 0, 1.0, ab[1])
     up = -bar.ke * bar.free[:-1] * bar.free[1:]
     ab[0, 1:] = up

@@ -160,6 +160,9 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
     B = 2 * H
     kk = np.arange(1, H + 1)
     mdiag = -(omega * kk[None, :]) ** 2 * bar.m[:, None]            # (nn, H)
+    mdiag[0] += bar.k_top                   # the hook: dynamic stiffness k - M (k omega)^2
+    # linear viscous damping -c u': harmonics -i k omega c U_k, slope -c (into G_0)
+    cvis = None if bar.c is None else bar.c * bar.free
     diag = np.ascontiguousarray(np.concatenate([mdiag, mdiag], axis=1))
     fixed = bar.free == 0
     if U0 is None:
@@ -187,6 +190,10 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
         else:
             eps, deps = regularisation(bar, U, omega, eta), no_slope
         F, G, E = _aft(bar, U, omega, nt, eps, want_jac, tables, EXACT_JACOBIAN)
+        if cvis is not None:
+            F[:, 1:] -= 1j * omega * kk[None, :] * cvis[:, None] * U
+            if want_jac:
+                G[:, 0] -= cvis
         R = _apply_k(bar, U) + mdiag * U - F[:, 1:]
         R[node, 0] += -1j * (-alpha * force)            # F_e sin = Re(-i F_e e^{iwt})
         R[fixed] = U[fixed]

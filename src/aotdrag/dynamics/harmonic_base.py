@@ -43,6 +43,10 @@ class HarmonicBar:
     rop: float
     s: np.ndarray
     v_rot: np.ndarray | None = None
+    #: linear viscous damping per node (N s/m; zero at held nodes) and the top node's
+    #: spring to ground (N/m, the hook; its mass is in m[0]): docs/dynamics-string.md
+    c: np.ndarray | None = None
+    k_top: float = 0.0
 
     @cached_property
     def rotating(self) -> bool:

@@ -246,10 +246,12 @@ def _df_kappa(r2, omega, p, rop, delta2, gain, kink):
 
 
 @njit(cache=True, error_model="numpy")
-def df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, want_jac):
+def df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, want_jac,
+            cw=None):
     """Residual (and, if asked, the ``dgbsv`` Newton matrix, kl = ku = 2) of the describing
     function, unknowns (Re U_i, Im U_i) node-major: (K - omega^2 M) U + i kappa(|U|) U
-    + i F at the tool (:func:`aotdrag.dynamics.harmonic.describing_function`)."""
+    + i F at the tool (:func:`aotdrag.dynamics.harmonic.describing_function`). ``cw``:
+    omega c_i of a linear viscous damping per node (N/m), added to kappa (None: none)."""
     nn = free.shape[0]
     r = np.empty(2 * nn)
     md2 = np.empty((nn, 2))
@@ -273,6 +275,8 @@ def df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, 
             ka += ke[i] * (a - x[2 * i + 2])
             kb += ke[i] * (b - x[2 * i + 3])
         kap, dk = _df_kappa(a * a + b * b, omega, p[i], rop, delta2, gain, kink)
+        if cw is not None:
+            kap += cw[i]
         r[2 * i] = ka - kap * b
         r[2 * i + 1] = kb + kap * a + (force if i == node else 0.0)
         if want_jac:
@@ -286,7 +290,7 @@ def df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, 
 
 
 @njit(cache=True, error_model="numpy")
-def df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag):
+def df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, cw=None):
     """Newton matrix of the describing function as 2x2 diagonal blocks D (nn, 2, 2) and
     the scalar off-diagonal coupling c (nn-1): row i reads c_(i-1) x_(i-1) + D_i x_i +
     c_i x_(i+1) (the same matrix :func:`df_eval` stores in band form)."""
@@ -308,6 +312,8 @@ def df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag):
         a = x[2 * i]
         b = x[2 * i + 1]
         kap, dk = _df_kappa(a * a + b * b, omega, p[i], rop, delta2, gain, kink)
+        if cw is not None:
+            kap += cw[i]
         D[i, 0, 0] = kd - dk * 2 * a * b
         D[i, 0, 1] = -kap - dk * 2 * b * b
         D[i, 1, 0] = kap + dk * 2 * a * a
@@ -381,19 +387,20 @@ def _norm(r):
 
 @njit(cache=True, error_model="numpy")
 def df_newton(x0, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, scale,
-              tol, max_iter, r_tol):
+              tol, max_iter, r_tol, cw=None):
     """:func:`aotdrag.dynamics.harmonic_base._newton` for the describing function, compiled
     whole (the same damped Newton, backtracking and stopping rule; the block Thomas solve
     with the pivoting band LU as fallback). Returns (x, iterations, converged, ||r||)."""
     x = x0.copy()
-    r = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, False)[0]
+    r = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force, False,
+                cw)[0]
     nr = _norm(r)
     for it in range(1, max_iter + 1):
-        D, c = df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag)
+        D, c = df_blocks(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, cw)
         dx, ok = block_thomas2(D, c, -r)
         if not ok:
             work = df_eval(x, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node,
-                           force, True)[1]
+                           force, True, cw)[1]
             dx, info = gbsv(work, 2, 2, -r)
             if info != 0:
                 return x, it, False, nr
@@ -403,7 +410,7 @@ def df_newton(x0, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, forc
         while True:
             xt = x + step * dx
             rt = df_eval(xt, omega, p, rop, delta2, gain, kink, ke, free, mdiag, node, force,
-                         False)[0]
+                         False, cw)[0]
             nt = _norm(rt)
             if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
                 break

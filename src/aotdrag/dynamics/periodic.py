@@ -103,7 +103,11 @@ class Bar:
     mass_per_length : rho A per element, kg/m.   f_n : normal contact force per length per
     element, N/m (>= 0).   mu_s, mu_d : static / dynamic friction coefficients of Eq. 1.
     v0 : V_g^0 of Eq. 1, m/s (ignored where mu_s == mu_d; may be None when mu_s == mu_d
-    everywhere).   top, bottom : ``"fixed"`` or ``"free"`` for node 0 / node n.
+    everywhere).   top, bottom : ``"fixed"`` or ``"free"`` for node 0 / node n; top
+    ``"hook"``: node 0 free on the spring ``hook``.
+    damping : viscous damping per unit length per element, N s/m per m (None: none;
+    :mod:`aotdrag.dynamics.damping`).   hook : ``(k, M)``: the top node's spring to ground
+    (N/m) and added mass (kg) with ``top="hook"``.
     Every per-element field is a scalar or n values.
     """
 
@@ -116,6 +120,8 @@ class Bar:
     v0: object = None
     top: str = "fixed"
     bottom: str = "free"
+    damping: object = None
+    hook: tuple | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,6 +217,8 @@ class AxialProblem:
     dt: float
     steps: int
     v_rot: np.ndarray | None = None
+    damping: np.ndarray | None = None
+    k_top: float = 0.0
 
     @property
     def n(self) -> int:
@@ -244,8 +252,11 @@ class AxialProblem:
             drive.phase
         speed, v_rot = drive.rop, drive.v_rot
         safety, dt, v_reg = solver.safety, solver.dt, solver.v_reg
+        c_visc, hook = bar.damping, bar.hook
+        if (top == "hook") != (hook is not None):
+            raise InputError("a hook spring (k, M) goes with top='hook'", "top")
         bar = bar_elements(bar.h, bar.ea, bar.mass_per_length, bar.f_n, bar.mu_s, bar.mu_d,
-                           bar.v0, top, bottom)
+                           bar.v0, "free" if top == "hook" else top, bottom)
         h, ea, rho_a, fn, mus, mud = bar.h, bar.ea, bar.mass, bar.f_n, bar.mu_s, bar.mu_d
         n, stribeck, free = bar.n, bar.stribeck, bar.free
         v0e = bar.v0 if stribeck else np.ones(n)
@@ -291,12 +302,22 @@ class AxialProblem:
             mu_ref = np.where(s0 > 0, mag * speed / np.where(s0 > 0, s0, 1.0), 0.0)
         else:
             mu_ref = per_element(mu_reference, n, "mu_reference")
+        if c_visc is not None:
+            c_visc = per_element(c_visc, n, "damping")
+            if np.any(c_visc < 0):
+                raise InputError("damping must be >= 0 (N s/m per m)", "damping")
+            if not np.any(c_visc > 0):
+                c_visc = None
+        k_top, m_top = (0.0, 0.0) if hook is None else (float(hook[0]), float(hook[1]))
+        if not (k_top >= 0 and m_top >= 0 and math.isfinite(k_top + m_top)):
+            raise InputError("the hook's stiffness and mass must be finite and >= 0", "hook")
         nf = node_friction(dtv, h, rho_a, fn, mus, mud, mu_ref, v0e, free, stribeck, v_reg,
-                           vr)
+                           vr, c_visc, m_top)
         return cls(h=h, s=np.concatenate([[0.0], np.cumsum(h)]), ea=ea, mass=rho_a,
                    ke=ea / h, contact_force=fn, mu_reference=mu_ref, nodes=nf,
                    tool_nodes=nodes, force=force, omega=omega, phase=phase, speed=speed,
-                   top=top, bottom=bottom, window=window, dt=dtv, steps=steps, v_rot=vr)
+                   top=top, bottom=bottom, window=window, dt=dtv, steps=steps, v_rot=vr,
+                   damping=c_visc, k_top=k_top)
 
     def advance(self, full, state, t0, nsteps, stats) -> float:
         """``nsteps`` kernel steps from time ``t0`` (s) on ``state = (u, v)``, updating
@@ -304,7 +325,7 @@ class AxialProblem:
         nf = self.nodes
         return advance_period(nf.mode, full, state, nf.kernel, self.ke,
                               (self.tool_nodes, self.force, self.omega, self.phase),
-                              self.speed, nf.vreg, t0, self.dt, nsteps, stats)
+                              self.speed, nf.vreg, t0, self.dt, nsteps, stats, self.k_top)
 
 
 # --------------------------------------------------------------------------------------
@@ -331,7 +352,8 @@ class PeriodicResponse(RunState):
     m/s), mean_displacement (m), mean_friction (window mean of the relative friction f_a
     per tributary length, N/m, positive along +MD).  Per element: mean_tension_change (EA
     times the window-mean strain, N, tension positive).  excitation_work, friction_work:
-    work over the last window (J; friction_work < 0 is dissipation).  periods: windows run
+    work over the last window (J; friction_work < 0 is dissipation); viscous_work: that of
+    the viscous damping (J, <= 0).  periods: windows run
     including the statistics window; converged; change (last relative change); n_steps;
     snapshots (k, n+1) and snapshot_times (k,) if asked; u, v: the final state.
     """
@@ -347,6 +369,7 @@ class PeriodicResponse(RunState):
     converged: bool
     change: float
     n_steps: int
+    viscous_work: float = 0.0
 
 
 def expected_windows(changes, tol, min_periods, max_periods) -> int | None:
@@ -377,7 +400,7 @@ def expected_windows(changes, tol, min_periods, max_periods) -> int | None:
 
 def _statistics(nn):
     return (np.full(nn, np.inf), np.full(nn, -np.inf), np.zeros(nn), np.full(nn, np.inf),
-            np.full(nn, -np.inf), np.zeros(nn), np.zeros(nn))
+            np.full(nn, -np.inf), np.zeros(nn), np.zeros(nn), np.zeros(nn))
 
 
 def run_periodic(problem: AxialProblem, options: PeriodicOptions = PeriodicOptions(), *,
@@ -482,14 +505,15 @@ def run_periodic(problem: AxialProblem, options: PeriodicOptions = PeriodicOptio
     p += 1
     if progress is not None:
         progress(p, p)
-    umin, umax, usum, vmin, vmax, fsum, wsum = st
+    umin, umax, usum, vmin, vmax, fsum, wsum, vsum = st
     m, trib = problem.nodes.m, problem.nodes.trib
     mean_u = usum / M
     return PeriodicResponse(
         envelope=0.5 * (umax - umin), velocity_amplitude=0.5 * (vmax - vmin),
         mean_displacement=mean_u, mean_friction=fsum * m / (problem.dt * M) / trib,
         mean_tension_change=problem.ke * np.diff(mean_u), excitation_work=float(work),
-        friction_work=float(np.sum(wsum * m / 2.0)), periods=p, converged=converged,
+        friction_work=float(np.sum(wsum * m / 2.0)),
+        viscous_work=-float(np.sum(vsum * m)), periods=p, converged=converged,
         change=change, n_steps=p * M, snapshots=snaps, snapshot_times=snap_t, u=u, v=v)
 
 
@@ -516,6 +540,7 @@ class AxialResult(AxialResponse, RunState):
     friction_work: float
     tools: list = field(default_factory=list)
     envelope_change: float = float("nan")
+    viscous_work: float = 0.0
 
     def _run(self) -> dict:
         return {"periods": self.periods, "converged": self.converged, "dt": self.dt,
@@ -557,7 +582,8 @@ def simulate_bar(bar: Bar, drive: Drive, solver: BarSolver = BarSolver(), *, u_i
         influence_length=zones[0].length_m, u_max=zones[0].u_max_m, periods=r.periods,
         converged=r.converged, dt=problem.dt, n_steps=r.n_steps,
         steps_per_period=problem.steps, aot_nodes=aot, excitation_work=r.excitation_work,
-        friction_work=r.friction_work, threshold=solver.threshold, tools=zones,
+        friction_work=r.friction_work, viscous_work=r.viscous_work,
+        threshold=solver.threshold, tools=zones,
         envelope_change=r.change, snapshots=r.snapshots, snapshot_times=r.snapshot_times,
         u=r.u.copy() if keep else None, v=r.v.copy() if keep else None)
 

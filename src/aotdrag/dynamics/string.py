@@ -258,6 +258,9 @@ class StringDynamics(RunState):
     axial_speed: float
     added_mass: str
     threshold: float
+    viscous_work: float = 0.0
+    hook: tuple | None = None
+    damping: dict | None = None
 
     @property
     def md_e(self) -> np.ndarray:
@@ -312,6 +315,7 @@ class StringDynamics(RunState):
                 "dt_s": self.dt, "steps_per_window": self.steps_per_window,
                 "window_s": self.window, "n_steps": self.n_steps,
                 "wall_time_s": self.wall_time, "element_length_m": self.element_length,
+                "viscous_work_J": self.viscous_work, "damping": self.damping,
                 "n_elements": len(self.h), "top": self.top, "bottom": self.bottom,
                 "axial_speed_m_per_s": self.axial_speed, "added_mass": self.added_mass,
                 "md_m": self.md.tolist(), "envelope_m": self.envelope.tolist(),
@@ -349,7 +353,8 @@ def default_element_length(mesh, frequencies) -> float:
 
 def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
              element_length=None, *, added_mass="none", mu_reference=None, phases=None,
-             solver: BarSolver = STRING_SOLVER, progress=None) -> StringDynamics:
+             solver: BarSolver = STRING_SOLVER, progress=None,
+             damping=None) -> StringDynamics:
     """Axial FE dynamics of a case's string with its AOTs, to the periodic regime (Eq. 3).
 
     Parameters
@@ -380,6 +385,10 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
         ``dt`` and ``keep_state`` are not used; default :data:`STRING_SOLVER`).
     progress : optional ``progress(done, total)`` after each window: windows run and the
         expected total (:func:`aotdrag.dynamics.periodic.expected_windows`).
+    damping : :class:`aotdrag.dynamics.damping.Damping` (the case's ``damping:`` block) or
+        None (friction only): mud viscous damping, tool-joint contact (a minimum f_n) and
+        the hook (top on a spring with the block's mass: ``top`` becomes ``"hook"``), at
+        the lowest tool frequency (:func:`~aotdrag.dynamics.damping.grid_damping`).
 
     Returns
     -------
@@ -444,10 +453,23 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
                       if rotating else None)
     speed = float(op.axial_speed)
     n = len(grid.h)
+    extra = None
+    if excited:
+        from .damping import grid_damping
+        extra = grid_damping(damping, mesh, grid.md, min(a.omega for a, _ in excited),
+                             getattr(op, "block_weight", 0.0) or 0.0)
+    c_visc = hook = None
+    if extra is not None:
+        grid = dataclasses.replace(grid, contact_force=np.maximum(grid.contact_force,
+                                                                  extra.f_min))
+        c_visc = extra.c if np.any(extra.c > 0) else None
+        if extra.top is not None and top == "fixed":
+            top, hook = "hook", extra.top
     common = {"h": grid.h, "element_length": element_length, "top": top, "bottom": bottom,
                   "axial_speed": speed, "added_mass": added_mass, "threshold": threshold,
                   "contact_force": grid.contact_force, "mu_reference": grid.mu_ref,
-                  "mu_effective": grid.mu_ref.copy()}
+                  "mu_effective": grid.mu_ref.copy(), "hook": hook,
+                  "damping": None if damping is None else damping.describe()}
     if not excited:
         z = np.zeros(n + 1)
         return StringDynamics(md=grid.md, envelope=z, velocity_amplitude=z.copy(),
@@ -468,7 +490,7 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
                          f"{MAX_WINDOW_PERIODS} periods; round them", "tools")
     problem = AxialProblem.build(
         Bar(grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d, grid.v0,
-            top, bottom),
+            top, bottom, c_visc, hook),
         Drive(grid.tool_nodes, force, omega, speed, grid.v_rot, [p for _, p in excited]),
         dataclasses.replace(solver, dt=None), mu_reference=grid.mu_ref, window=window,
         tool_field="tools")
@@ -492,10 +514,10 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
     return StringDynamics(
         md=grid.md, envelope=env, velocity_amplitude=r.velocity_amplitude,
         mean_displacement=r.mean_displacement, mean_friction=mean_f, mean_friction_e=mean_fe,
-        mean_tension_change=mean_t, hookload_change=float(mean_t[0]) if top == "fixed"
+        mean_tension_change=mean_t, hookload_change=float(mean_t[0]) if top != "free"
         else 0.0, wob_change=0.0 if bottom == "free" else float(-mean_t[-1]),
         tools=responses, periods=r.periods, converged=r.converged, envelope_change=r.change,
         dt=problem.dt, steps_per_window=problem.steps, window=window, n_steps=r.n_steps,
         wall_time=time.perf_counter() - t_start, excitation_work=r.excitation_work,
-        friction_work=r.friction_work, snapshots=r.snapshots, snapshot_times=r.snapshot_times,
+        friction_work=r.friction_work, viscous_work=r.viscous_work, snapshots=r.snapshots, snapshot_times=r.snapshot_times,
         **common)

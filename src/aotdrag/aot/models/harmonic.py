@@ -11,7 +11,7 @@ Its chosen numbers (gain, harmonics, eta, grid) are data with their provenance
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import MappingProxyType
 
 import numpy as np
@@ -53,12 +53,14 @@ NEWTON_STEP_TOL = 1e-4
 class HarmonicSettings:
     """harmonics : H (None: :func:`default_harmonics`). eta : sign regularisation (None:
     :data:`HARMONIC_ETA`). gain : the describing function's friction gain (None:
-    :data:`HARMONIC_GAIN`). constants : Eq. 11's, for the regime and lambda_F reported."""
+    :data:`HARMONIC_GAIN`). constants : Eq. 11's, for the regime and lambda_F reported.
+    damping : :class:`aotdrag.dynamics.damping.Damping` (the case's ``damping:``) or None."""
 
     harmonics: int | None = None
     eta: float | None = None
     gain: float | None = None
     constants: object = None
+    damping: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -125,13 +127,16 @@ def _moved(warm: HarmonicWarmStart | None, grid, tools, harmonics):
 
 
 def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONICS,
-                      mu_reference=None, U0=None, gain=HARMONIC_GAIN, eta=None):
+                      mu_reference=None, U0=None, gain=HARMONIC_GAIN, eta=None,
+                      damping=None):
     """Frequency-domain axial response of the case's string to ``tools`` (AotSpec list):
     :func:`aotdrag.dynamics.harmonic.solve_tools` on :func:`harmonic_grid` (the mesh's EA,
     mass, the given contact force f_n (N/m), Eq. 1 friction; top held, bit free, as
     ``aotdrag dynamic``), slip = the operation's axial speed, rotation as the surface
-    speed. ``U0``: a :class:`HarmonicWarmStart`, or None. Returns (HarmonicResult on the
-    grid, the grid)."""
+    speed. ``U0``: a :class:`HarmonicWarmStart`, or None. ``damping``: a
+    :class:`~aotdrag.dynamics.damping.Damping` or None, as the dynamics take it
+    (:func:`aotdrag.dynamics.damping.grid_damping`). Returns (HarmonicResult on the grid,
+    the grid)."""
     from ...dynamics import harmonic
     mu_ref = reference_friction(mesh, op)[0] if mu_reference is None else mu_reference
     active = [a for a in tools if a.force > 0]
@@ -139,6 +144,14 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
                          v_rot=op.rotary_speed * 0.5 * mesh.contact_od
                          if op.rotary_speed > 0 else None)
     v_rot = grid.v_rot
+    from ...dynamics.damping import grid_damping
+    extra = grid_damping(damping, mesh, grid.md, min(a.omega for a in active),
+                         getattr(op, "block_weight", 0.0) or 0.0) if active else None
+    dkw = {}
+    if extra is not None:
+        grid = replace(grid, contact_force=np.maximum(grid.contact_force, extra.f_min))
+        dkw = {"damping": extra.c, **({} if extra.top is None else
+                                      {"top": "hook", "hook": extra.top})}
     eta = HARMONIC_ETA if eta is None else float(eta)
     # U(x) from kinetic Coulomb friction (mu_d): the tool's velocity amplitude is tens of
     # V0 over its zone, so Eq. 1's static peak acts only at the instants of reversal, and
@@ -146,7 +159,7 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
     # mean below is that of the full Eq. 1 along this slip
     bar = harmonic.bar_from_elements(grid.h, grid.ea, grid.mass, grid.contact_force,
                                      grid.mu_d, grid.mu_d, grid.v0, op.axial_speed,
-                                     mu_ref=grid.mu_ref, v_rot=v_rot)
+                                     mu_ref=grid.mu_ref, v_rot=v_rot, **dkw)
     res = harmonic.solve_tools(bar, grid.tool_nodes, [a.force for a in active],
                                [a.omega for a in active], harmonics,
                                U0=_moved(U0, grid, active, harmonics), gain=gain, eta=eta,
@@ -156,7 +169,7 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
         from ...dynamics.lumping import lump
         full = harmonic.bar_from_elements(grid.h, grid.ea, grid.mass, grid.contact_force,
                                           grid.mu_s, grid.mu_d, grid.v0, op.axial_speed,
-                                          mu_ref=grid.mu_ref, v_rot=v_rot)
+                                          mu_ref=grid.mu_ref, v_rot=v_rot, **dkw)
         trib = lump(grid.h)
         res.mean_friction = mean_friction(full, res.U[0], active[0].omega, eta) / trib
     return res, grid
@@ -179,7 +192,7 @@ def friction(ctx: AotContext) -> AotFriction:
     res, grid = harmonic_response(
         mesh, op, fn, ctx.tools, int(s.harmonics or default_harmonics(op)), mu_ax0,
         U0=ctx.warm_start, gain=HARMONIC_GAIN if s.gain is None else float(s.gain),
-        eta=_pass_eta(s, ctx.warm_start))
+        eta=_pass_eta(s, ctx.warm_start), damping=s.damping)
     md_e = mesh.md_e
     vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
     env_e = np.interp(md_e, grid.md, res.envelope)
