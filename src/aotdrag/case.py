@@ -314,9 +314,7 @@ class Case:
         return out
 
     @property
-    def damping(self):
-        """``damping:`` (:class:`~aotdrag.dynamics.damping.Damping`, in ``aot_options`` so
-        that the AOT model and the dynamics read the same) or None: friction only."""
+    def damping(self):   # ``damping:`` in aot_options: the AOT model and dynamics read one
         return (self.aot_options or {}).get("damping")
 
     @property
@@ -579,8 +577,7 @@ def _build(raw: CaseIn, doc, where: _Where, base_dir) -> Case:
                  "stop": None if b.stop is None else q(b.stop, "length", "broomstick", "stop"),
                  "step": q(b.step, "length", "broomstick", "step"),
                  "friction_factors": b.friction_factors}
-    damping = damping_of(raw.damping, q, mud, fluid_density,
-                         None if raw.rig is None else raw.rig.lines)
+    damping = damping_of(raw.damping, q, mud, fluid_density, raw.rig and raw.rig.lines)
     return Case(name=raw.name, survey=survey, wellbore=wellbore, string=string,
                 fluid_density=fluid_density, operation=operation, model=raw.model.string,
                 element_length=element_length, aot_model=am.kind,

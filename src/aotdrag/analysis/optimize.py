@@ -264,6 +264,8 @@ class Optimum:
     check: dict | None = None
     best_case: object = field(default=None, repr=False)
     as_given_reasons: list = field(default_factory=list)
+    #: ``{code, md_m, message}`` of the optimum (``undamped_wave_travel``, issue 20)
+    warnings: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """JSON-ready: constraints in force, AOT model and screen, candidates, best, check."""
@@ -281,7 +283,8 @@ class Optimum:
             "target_hookload_N": self.target_hookload, "as_given": self.as_given,
             "as_given_reasons": self.as_given_reasons,
             "without_aot": self.baseline, "best": best, "check": self.check,
-            "why": self.why, "runs": self.runs, "candidates": cands})
+            "why": self.why, "runs": self.runs, "warnings": self.warnings,
+            "candidates": cands})
 
 
 #: Candidate columns of the JSON output (and the first ones of ``Optimum.frame``).
@@ -453,7 +456,7 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
     for col in CANDIDATE_COLUMNS:
         if col not in frame.columns:
             frame[col] = math.nan
-    best, best_case, check = None, None, None
+    best, best_case, check, warns = None, None, None, []
     if final:
         pick = (max if sense == "max" else min)(
             final, key=lambda i: (rows[i]["objective"],
@@ -470,6 +473,10 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
                  "matches": bool(res.hookload == best["hookload_N"]
                                  and res.wob == best["wob_N"]),
                  "warnings": [w.code for w in res.warnings]}
+        from ..dynamics.damping import wave_travel_warning   # issue 20
+        wave = wave_travel_warning(best_case.damping, res.aot, float(res.mesh.md[0]))
+        if wave is not None:
+            warns.append({"code": wave[0], "md_m": wave[1], "message": wave[2]})
     frame = frame.drop(columns=["_wob"], errors="ignore")
     if best is not None:
         best.pop("_wob", None)
@@ -486,4 +493,4 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
                    runs, {"range_m": (lo, hi), "tool_length_m":
                           case.string.components[k].length}, why, case.aot_model, scr,
                    {**constraints.in_force(case, k), "limits": sorted(limits)}, check,
-                   best_case, given_why)
+                   best_case, given_why, warns)

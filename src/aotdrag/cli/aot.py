@@ -236,6 +236,8 @@ def _print_optimum(res, objective, two, units):
               + (", as found" if c["matches"] else " (differs from the search!)"),
               markup=False)
     out.print(f"why: {res.why}", markup=False)
+    for w in res.warnings:
+        out.print(f"warning [{w['code']}]: {w['message']}", markup=False)
 
 
 def _optimize(case, changes, objective, lo, hi, min_inclination, n_positions, step, in_bha,

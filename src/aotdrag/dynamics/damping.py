@@ -66,9 +66,9 @@ import numpy as np
 from ..errors import InputError
 from ..units import G
 
-__all__ = ["DEFAULT_VISCOSITY", "Damping", "GridDamping", "grid_damping", "hook_stiffness",
-           "line_stiffness", "mud_viscosity", "stokes_layer", "viscous_damping",
-           "wall_impedance"]
+__all__ = ["DEFAULT_VISCOSITY", "UNDAMPED_WAVE_TRAVEL", "Damping", "GridDamping",
+           "grid_damping", "hook_stiffness", "line_stiffness", "mud_viscosity", "stokes_layer",
+           "viscous_damping", "wall_impedance", "wave_travel_warning"]
 
 #: Viscosity (Pa s) of a case whose mud has no rheology: water's 1 cP, the least any
 #: water- or oil-based drilling fluid has (so the damping it gives is a lower bound).
@@ -87,6 +87,10 @@ DEFAULT_LINE_LENGTH = 30.0
 DEFAULT_DERRICK_STIFFNESS = 5.0e7
 #: Lines strung when the case has no ``rig:``.
 DEFAULT_LINES = 10
+#: Travelling mass (kg: block, hook, top drive) when the case gives no block weight.
+DEFAULT_BLOCK_MASS = 25000.0
+#: Warning code of an optimum whose zone rests on wave travel nothing but friction damps.
+UNDAMPED_WAVE_TRAVEL = "undamped_wave_travel"
 
 
 @dataclass(frozen=True)
@@ -99,7 +103,8 @@ class Damping:
     joint_force : equivalent side force per tool joint in the vertical, N (0: off).
     joint_spacing : m.   hook : hook compliance on (top = spring + block mass).
     hook_stiffness : N/m (None: (D2) from ``lines``, ``line_diameter``, ``line_length``,
-    ``derrick_stiffness``).   block_mass : travelling mass, kg (None: block weight / g).
+    ``derrick_stiffness``).   block_mass : travelling mass, kg (None: the operation's block
+    weight / g, else :data:`DEFAULT_BLOCK_MASS`).
     """
 
     mud: bool = False
@@ -146,7 +151,9 @@ class Damping:
             return None
         k = self.hook_stiffness if self.hook_stiffness is not None else hook_stiffness(
             self.lines, self.line_diameter, self.line_length, self.derrick_stiffness)
-        m = self.block_mass if self.block_mass is not None else float(block_weight) / G
+        m = self.block_mass if self.block_mass is not None else (
+            float(block_weight) / G if block_weight and block_weight > 0
+            else DEFAULT_BLOCK_MASS)
         return float(k), float(m)
 
     def __str__(self) -> str:
@@ -253,3 +260,24 @@ def grid_damping(damping: Damping | None, mesh, grid_md, omega,
                             max(damping.fluid_density, 1.0), omega)
     f_min = np.full(mid.size, damping.joint_force / damping.joint_spacing)
     return GridDamping(c, f_min, damping.top_spring(block_weight))
+
+
+def wave_travel_warning(damping: Damping | None, zones, top_md: float, tol: float = 1.0):
+    """``(code, md, message)`` of :data:`UNDAMPED_WAVE_TRAVEL` when a tool's zone reaches
+    the top of the string (its top within ``tol`` m of ``top_md``, or the whole string)
+    while no mud viscous damping is on (``damping`` None or ``mud`` off): the gain then
+    rests on waves that travel the string and reflect at a held hook with nothing but
+    friction to damp them (docs/aot-models.md, "Damping beyond friction"). None
+    otherwise."""
+    if damping is not None and damping.mud:
+        return None
+    for z in zones:
+        if not getattr(z, "active", True):
+            continue
+        top = getattr(z, "zone_top_m", None)
+        if getattr(z, "whole_string", False) or (top is not None and top <= top_md + tol):
+            return (UNDAMPED_WAVE_TRAVEL, float(z.md_m),
+                    f"the zone of {z.name or 'the tool'} at MD {z.md_m:,.0f} m reaches the "
+                    "top of the string: the gain rests on undamped wave travel (friction "
+                    "is the only damping; set damping: recommended to see how it moves)")
+    return None

@@ -1,0 +1,154 @@
+"""Damping beyond friction (issue 20): how the AOT gain, the model-vs-dynamics agreement and
+the optimum tool position move with the mud's viscous damping, tool-joint contact in the
+vertical and the hook's compliance.
+
+Cases: the 6.5 km lateral of ``tests/test_limits_wells.py::lateral_text`` (8 1/2 in hole,
+the default AOT model) with the agitator at 138 m MD (in the vertical) and 300 m above the
+bit; the family of ``tests/well_family.py``; a few wells of ``tests/well_family_wide.py``.
+Settings: ``off`` (friction only, today's model), each term alone (``mud``: 1 cP water-like
+without rheology, as the cases have none; ``joints``: 200 N per joint; ``hook``: (D2)
+stiffness, 25 t block) and ``all`` (``damping: recommended``). Per case and setting:
+:func:`aotdrag.analysis.validation.compare_depth` (the case's AOT model and the coupled
+dynamics, no extra coupling pass): gain of the model and of the dynamics, the dynamic zone
+and whether it reaches the string's ends. ``--optimize``: :func:`optimize_position`
+(objective ``wob``, the optimiser as is) on the 6.5 km lateral at WOB 5 klbf, off and
+all: the best position and the warning.
+
+    .venv/bin/python benchmarks/bench_damping.py --family 22 --wide 4 --optimize \
+        --out /tmp/bench_damping.json
+
+Results are appended to ``--out`` as they come (JSON lines), so an interrupted run keeps
+what it measured. Numbers in docs/aot-models.md ("Damping beyond friction") and
+benchmarks/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+import aotdrag  # noqa: E402
+from aotdrag.dynamics.damping import RECOMMENDED_JOINT_FORCE, Damping  # noqa: E402
+
+SETTINGS = ("off", "mud", "joints", "hook", "all")
+
+
+def damping_of(setting, case):
+    base = {"rheology": case.mud, "fluid_density": case.fluid_density}
+    return {"off": None,
+            "mud": Damping(mud=True, **base),
+            "joints": Damping(joint_force=RECOMMENDED_JOINT_FORCE, **base),
+            "hook": Damping(hook=True, **base),
+            "all": Damping(mud=True, joint_force=RECOMMENDED_JOINT_FORCE, hook=True,
+                           **base)}[setting]
+
+
+def with_damping(case, damping):
+    opts = {k: v for k, v in (case.aot_options or {}).items() if k != "damping"}
+    if damping is not None:
+        opts["damping"] = damping
+    return case.replace(aot_options=opts)
+
+
+def cases(n_family, n_wide):
+    from test_limits_wells import lateral_text
+    out = [("lateral-6.5km tool 138 m MD (vertical)",
+            lateral_text(aot_model="harmonic", aot_from_bit=6500.0 - 138.0, wob_klbf=5.0)),
+           ("lateral-6.5km tool 300 m above bit",
+            lateral_text(aot_model="harmonic", wob_klbf=5.0))]
+    if n_family:
+        from well_family import family
+        out += family()[:n_family]
+    if n_wide:
+        from well_family_wide import wide_family
+        out += [(n, t) for n, t, _ in wide_family()[:n_wide]]
+    return out
+
+
+def compare(case):
+    from aotdrag.analysis.validation import compare_depth
+    t0 = time.perf_counter()
+    row = compare_depth(case, coupled_iterations=0)
+    return {"gain_model_N": row.gain_averaged_N, "gain_dynamic_N": row.gain_dynamic_N,
+            "gain_dynamic_tnd_N": row.gain_dynamic_tnd_N, "diff_pct": row.diff_pct,
+            "L_model_m": row.L_analytic_m, "L_dynamic_m": row.L_dynamic_m,
+            "zone_at_boundary": row.zone_at_boundary, "converged": bool(row.converged),
+            "periods": int(row.periods), "seconds": time.perf_counter() - t0}
+
+
+def optimum(case):
+    from aotdrag.analysis.optimize import optimize_position
+    t0 = time.perf_counter()
+    opt = optimize_position(case, objective="wob")
+    b = opt.best or {}
+    return {"best_position_m": b.get("position_m"), "best_md_m": b.get("md_m"),
+            "best_hookload_N": b.get("hookload_N"), "as_given_N": opt.as_given,
+            "warnings": [w["code"] for w in opt.warnings],
+            "seconds": time.perf_counter() - t0}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--family", type=int, default=4)
+    ap.add_argument("--wide", type=int, default=0)
+    ap.add_argument("--settings", default=",".join(SETTINGS))
+    ap.add_argument("--family-settings", default="off,all",
+                    help="settings run on the family wells (the lateral gets --settings)")
+    ap.add_argument("--optimize", action="store_true")
+    ap.add_argument("--out", default="/tmp/bench_damping.jsonl")
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    for k, (name, text) in enumerate(cases(a.family, a.wide)):
+        case = aotdrag.load_case(text)
+        settings = a.settings if k < 2 else a.family_settings
+        for s in settings.split(","):
+            rec = {"case": name, "setting": s,
+                   **compare(with_damping(case, damping_of(s, case)))}
+            print(json.dumps(rec), flush=True)
+            with out.open("a") as f:
+                f.write(json.dumps(rec) + "\n")
+    if a.optimize:
+        from test_limits_wells import lateral_text
+        for pos in (6500.0 - 138.0, 300.0):
+            case = aotdrag.load_case(lateral_text(aot_model="harmonic", aot_from_bit=pos,
+                                                     wob_klbf=5.0))
+            for s in ("off", "all"):
+                rec = {"optimize": f"tool as given {pos:.0f} m above bit", "setting": s,
+                       **optimum(with_damping(case, damping_of(s, case)))}
+                print(json.dumps(rec), flush=True)
+                with out.open("a") as f:
+                    f.write(json.dumps(rec) + "\n")
+
+
+def summary(path):
+    """Per case: gain off -> each setting (model, dynamics) and the model-dynamics gap."""
+    rows = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
+    by = {}
+    for r in rows:
+        if "case" in r:
+            by.setdefault(r["case"], {})[r["setting"]] = r
+    for name, d in by.items():
+        off = d.get("off")
+        for s, r in d.items():
+            shift = (100 * (r["gain_dynamic_N"] / off["gain_dynamic_N"] - 1)
+                     if off and off["gain_dynamic_N"] else math.nan)
+            print(f"{name[:44]:44s} {s:7s} model {r['gain_model_N'] / 1e3:8.1f} kN  dyn "
+                  f"{r['gain_dynamic_N'] / 1e3:8.1f} kN  diff {r['diff_pct']:+6.1f} %  "
+                  f"dyn shift {shift:+6.1f} %  L {r['L_dynamic_m']:7.0f} m "
+                  f"{r['zone_at_boundary']}")
+    for r in rows:
+        if "optimize" in r:
+            print(r)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 2 and sys.argv[1] == "--summary":
+        summary(sys.argv[2])
+    else:
+        main()
