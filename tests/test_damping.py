@@ -182,3 +182,49 @@ def test_no_damping_is_bit_identical():
     b = _time_domain(LENGTH, 60, OMEGA, FORCE, np.zeros(60), None, F_N, MU, periods=20)
     assert np.array_equal(a.envelope, b.envelope)
     assert a.viscous_work == 0.0
+
+
+# ---------------------------------------------------------------------------------------
+# The case file's damping: block
+# ---------------------------------------------------------------------------------------
+
+def _case(block, rig=""):
+    import aotdrag
+    from test_limits_wells import lateral_text
+    return aotdrag.load_case(lateral_text(total_md=2500.0, kop=500.0, aot_model="harmonic")
+                             + block + rig)
+
+
+def test_case_damping_block_and_refusals():
+    assert _case("").damping is None
+    assert _case("damping: off\n").damping is None
+    rec = _case("damping: recommended\n", "rig: {lines: 12}\n").damping
+    assert rec.mud and rec.hook and rec.joint_force == dmp.RECOMMENDED_JOINT_FORCE
+    assert rec.lines == 12
+    d = _case("damping: {mud: true, viscosity: 20 cP, tool_joint_force: 0.5 kN, "
+              "hook: true, hook_stiffness: 1e7 N/m}\n").damping
+    assert d.viscosity == pytest.approx(0.02) and d.joint_force == pytest.approx(500.0)
+    assert d.top_spring(0.0) == (1e7, dmp.DEFAULT_BLOCK_MASS)
+    # the AOT model reads the same object as the dynamics
+    from aotdrag.aot.models import context
+    c = _case("damping: recommended\n")
+    from aotdrag import model
+    mesh = model.mesh_of(c)
+    ctx = context("harmonic", mesh, c.operation, np.zeros(mesh.n), [], c.aot_options)
+    assert ctx.settings.damping is c.damping and c.damping.mud
+    with pytest.raises(InputError) as e:
+        _case("damping: {mud: true, mudd: 1}\n")
+    assert "damping.mudd" in str(e.value.field) + e.value.message
+    with pytest.raises(InputError) as e:
+        _case("damping: {tool_joint_force: -5 N}\n")
+    assert e.value.field == "damping.tool_joint_force"
+
+
+def test_optimiser_flag_rule():
+    from aotdrag.aot.zone import Zone
+    top = Zone("agitator", 138.0, zone_top_m=0.0, zone_bottom_m=6500.0, whole_string=True)
+    low = Zone("agitator", 6200.0, zone_top_m=5400.0, zone_bottom_m=6500.0)
+    assert dmp.wave_travel_warning(None, [top], 0.0)[0] == dmp.UNDAMPED_WAVE_TRAVEL
+    assert dmp.wave_travel_warning(dmp.Damping(hook=True), [top], 0.0) is not None
+    assert dmp.wave_travel_warning(dmp.Damping(mud=True), [top], 0.0) is None
+    assert dmp.wave_travel_warning(None, [low], 0.0) is None

@@ -253,7 +253,7 @@ class CaseIn(_Strict):
     broomstick: BroomstickIn | None = None
     limits: LimitsIn | None = None
     rig: RigIn | None = None
-    damping: DampingIn | Literal["recommended", "off"] | None = None
+    damping: DampingIn | Literal["recommended", "off", "on"] | bool | None = None
     notes: Any = None
 
     @model_validator(mode="after")

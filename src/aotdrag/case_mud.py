@@ -94,12 +94,13 @@ RECOMMENDED = {"mud": True, "tool_joint_force": "200 N", "hook": True}
 
 def damping_of(raw, q, rheology, fluid_density, rig_lines):
     """The :class:`~aotdrag.dynamics.damping.Damping` of a ``damping:`` block (a
-    :class:`DampingIn`, ``"recommended"``, ``"off"`` or None: None for off). ``q(value,
+    :class:`DampingIn`; ``recommended`` / ``on`` / true: :data:`RECOMMENDED`; ``off`` /
+    false / None: None). ``q(value,
     kind, *path)`` converts to SI naming the field; ``rig_lines`` from ``rig.lines``."""
     from .dynamics.damping import RECOMMENDED_JOINT_FORCE, Damping
-    if raw is None or raw == "off":
+    if raw is None or raw is False or raw == "off":    # YAML reads a bare off as false
         return None
-    if raw == "recommended":
+    if raw is True or raw in ("recommended", "on"):
         return Damping(mud=True, rheology=rheology, fluid_density=fluid_density,
                        joint_force=RECOMMENDED_JOINT_FORCE, hook=True,
                        **({} if rig_lines is None else {"lines": int(rig_lines)}))
