@@ -11,8 +11,9 @@ stiffness, 25 t block) and ``all`` (``damping: recommended``). Per case and sett
 :func:`aotdrag.analysis.validation.compare_depth` (the case's AOT model and the coupled
 dynamics, no extra coupling pass): gain of the model and of the dynamics, the dynamic zone
 and whether it reaches the string's ends. ``--optimize``: :func:`optimize_position`
-(objective ``wob``, the optimiser as is) on the 6.5 km lateral at WOB 5 klbf, off and
-all: the best position and the warning.
+(objective ``hookload``, the optimiser as is) on the 6.5 km lateral at WOB 5 klbf, off and
+all, with its default constraints (150-1,200 m above the bit, inclination >= 30 deg) and
+with none: the best position and the warning.
 
     .venv/bin/python benchmarks/bench_damping.py --family 22 --wide 4 --optimize \
         --out /tmp/bench_damping.json
@@ -74,23 +75,29 @@ def cases(n_family, n_wide):
 def compare(case):
     from aotdrag.analysis.validation import compare_depth
     t0 = time.perf_counter()
-    row = compare_depth(case, coupled_iterations=0)
-    return {"gain_model_N": row.gain_averaged_N, "gain_dynamic_N": row.gain_dynamic_N,
+    cmp = compare_depth(case, coupled_iterations=0)
+    row, dyn = cmp.row, cmp.dynamic
+    return {"tool_work_J": dyn.excitation_work, "friction_work_J": dyn.friction_work,
+            "viscous_work_J": dyn.viscous_work, "gain_model_N": row.gain_averaged_N, "gain_dynamic_N": row.gain_dynamic_N,
             "gain_dynamic_tnd_N": row.gain_dynamic_tnd_N, "diff_pct": row.diff_pct,
             "L_model_m": row.L_analytic_m, "L_dynamic_m": row.L_dynamic_m,
             "zone_at_boundary": row.zone_at_boundary, "converged": bool(row.converged),
             "periods": int(row.periods), "seconds": time.perf_counter() - t0}
 
 
-def optimum(case):
+def optimum(case, free):
     from aotdrag.analysis.optimize import optimize_position
+    from aotdrag.analysis.placement import Constraints
     t0 = time.perf_counter()
-    opt = optimize_position(case, objective="wob")
+    cons = Constraints(min_above_bit=None, max_above_bit=None, min_inclination=None) \
+        if free else None
+    opt = optimize_position(case, objective="hookload", constraints=cons)
     b = opt.best or {}
-    return {"best_position_m": b.get("position_m"), "best_md_m": b.get("md_m"),
+    return {"constraints": "none" if free else "default", "best_position_m":
+            b.get("position_m"), "best_md_m": b.get("md_m"),
             "best_hookload_N": b.get("hookload_N"), "as_given_N": opt.as_given,
-            "warnings": [w["code"] for w in opt.warnings],
-            "seconds": time.perf_counter() - t0}
+            "without_aot_N": opt.baseline, "warnings": [w["code"] for w in opt.warnings],
+            "why": opt.why, "seconds": time.perf_counter() - t0}
 
 
 def main(argv=None):
@@ -101,10 +108,13 @@ def main(argv=None):
     ap.add_argument("--family-settings", default="off,all",
                     help="settings run on the family wells (the lateral gets --settings)")
     ap.add_argument("--optimize", action="store_true")
+    ap.add_argument("--no-lateral", action="store_true", help="skip the two lateral cases")
     ap.add_argument("--out", default="/tmp/bench_damping.jsonl")
     a = ap.parse_args(argv)
     out = Path(a.out)
     for k, (name, text) in enumerate(cases(a.family, a.wide)):
+        if a.no_lateral and k < 2:
+            continue
         case = aotdrag.load_case(text)
         settings = a.settings if k < 2 else a.family_settings
         for s in settings.split(","):
@@ -115,19 +125,20 @@ def main(argv=None):
                 f.write(json.dumps(rec) + "\n")
     if a.optimize:
         from test_limits_wells import lateral_text
-        for pos in (6500.0 - 138.0, 300.0):
-            case = aotdrag.load_case(lateral_text(aot_model="harmonic", aot_from_bit=pos,
-                                                     wob_klbf=5.0))
+        case = aotdrag.load_case(lateral_text(aot_model="harmonic", wob_klbf=5.0))
+        for free in (False, True):
             for s in ("off", "all"):
-                rec = {"optimize": f"tool as given {pos:.0f} m above bit", "setting": s,
-                       **optimum(with_damping(case, damping_of(s, case)))}
+                rec = {"optimize": "6.5 km lateral, objective hookload", "setting": s,
+                       **optimum(with_damping(case, damping_of(s, case)), free)}
                 print(json.dumps(rec), flush=True)
                 with out.open("a") as f:
                     f.write(json.dumps(rec) + "\n")
 
 
 def summary(path):
-    """Per case: gain off -> each setting (model, dynamics) and the model-dynamics gap."""
+    """Per case and setting: the model's gain, the dynamics' (the T&D with their
+    mu_effective, as the model's T&D, and their direct mean hookload change), the shift
+    from ``off`` and the model-dynamics gap."""
     rows = [json.loads(x) for x in Path(path).read_text().splitlines() if x.strip()]
     by = {}
     for r in rows:
@@ -136,12 +147,14 @@ def summary(path):
     for name, d in by.items():
         off = d.get("off")
         for s, r in d.items():
-            shift = (100 * (r["gain_dynamic_N"] / off["gain_dynamic_N"] - 1)
-                     if off and off["gain_dynamic_N"] else math.nan)
-            print(f"{name[:44]:44s} {s:7s} model {r['gain_model_N'] / 1e3:8.1f} kN  dyn "
-                  f"{r['gain_dynamic_N'] / 1e3:8.1f} kN  diff {r['diff_pct']:+6.1f} %  "
-                  f"dyn shift {shift:+6.1f} %  L {r['L_dynamic_m']:7.0f} m "
-                  f"{r['zone_at_boundary']}")
+            def shift(key):
+                return 100 * (r[key] / off[key] - 1) if off and off[key] else math.nan
+            gap = 100 * (r["gain_model_N"] / r["gain_dynamic_tnd_N"] - 1)
+            print(f"{name[:40]:40s} {s:6s} model {r['gain_model_N'] / 1e3:7.1f} kN "
+                  f"({shift('gain_model_N'):+5.1f} %)  dyn {r['gain_dynamic_tnd_N'] / 1e3:7.1f}"
+                  f" kN ({shift('gain_dynamic_tnd_N'):+5.1f} %)  direct "
+                  f"{r['gain_dynamic_N'] / 1e3:7.1f} kN ({shift('gain_dynamic_N'):+5.1f} %)  "
+                  f"gap {gap:+5.1f} %  L {r['L_dynamic_m']:5.0f} m {r['zone_at_boundary']}")
     for r in rows:
         if "optimize" in r:
             print(r)

@@ -228,3 +228,18 @@ def test_optimiser_flag_rule():
     assert dmp.wave_travel_warning(dmp.Damping(hook=True), [top], 0.0) is not None
     assert dmp.wave_travel_warning(dmp.Damping(mud=True), [top], 0.0) is None
     assert dmp.wave_travel_warning(None, [low], 0.0) is None
+
+
+def test_case_damping_reaches_model_and_dynamics_alike():
+    """``damping: recommended`` on a short lateral: ``aotdrag dynamic``'s comparison runs
+    the dynamics with it (viscous work, the hook on top) and the harmonic model's gain
+    stays within 5 % of the dynamics' (the T&D with their mu_effective)."""
+    from aotdrag.analysis.validation import compare_depth
+    c = _case("damping: recommended\n")
+    cmp = compare_depth(c, coupled_iterations=0)
+    dyn, row = cmp.dynamic, cmp.row
+    assert dyn.top == "hook" and dyn.hook[1] == dmp.DEFAULT_BLOCK_MASS
+    assert dyn.viscous_work < 0
+    assert dyn.excitation_work == pytest.approx(-(dyn.friction_work + dyn.viscous_work),
+                                                rel=1e-2)
+    assert abs(row.gain_averaged_N / row.gain_dynamic_tnd_N - 1) < 0.05
