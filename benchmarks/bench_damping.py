@@ -13,7 +13,8 @@ dynamics, no extra coupling pass): gain of the model and of the dynamics, the dy
 and whether it reaches the string's ends. ``--optimize``: :func:`optimize_position`
 (objective ``hookload``, the optimiser as is) on the 6.5 km lateral at WOB 5 klbf, off and
 all, with its default constraints (150-1,200 m above the bit, inclination >= 30 deg) and
-with none: the best position and the warning.
+with none, no limit making a candidate infeasible (the objective alone): the best
+position and the warning.
 
     .venv/bin/python benchmarks/bench_damping.py --family 22 --wide 4 --optimize \
         --out /tmp/bench_damping.json
@@ -91,7 +92,7 @@ def optimum(case, free):
     t0 = time.perf_counter()
     cons = Constraints(min_above_bit=None, max_above_bit=None, min_inclination=None) \
         if free else None
-    opt = optimize_position(case, objective="hookload", constraints=cons)
+    opt = optimize_position(case, objective="hookload", constraints=cons, limits=())
     b = opt.best or {}
     return {"constraints": "none" if free else "default", "best_position_m":
             b.get("position_m"), "best_md_m": b.get("md_m"),

@@ -224,10 +224,44 @@ def test_optimiser_flag_rule():
     from aotdrag.aot.zone import Zone
     top = Zone("agitator", 138.0, zone_top_m=0.0, zone_bottom_m=6500.0, whole_string=True)
     low = Zone("agitator", 6200.0, zone_top_m=5400.0, zone_bottom_m=6500.0)
-    assert dmp.wave_travel_warning(None, [top], 0.0)[0] == dmp.UNDAMPED_WAVE_TRAVEL
-    assert dmp.wave_travel_warning(dmp.Damping(hook=True), [top], 0.0) is not None
-    assert dmp.wave_travel_warning(dmp.Damping(mud=True), [top], 0.0) is None
-    assert dmp.wave_travel_warning(None, [low], 0.0) is None
+    calls = []
+
+    def damped(value):
+        return lambda: calls.append(value) or value
+
+    w = dmp.wave_travel_warning(None, [top], 0.0, 30e3, damped(38e3))
+    assert w[0] == dmp.UNDAMPED_WAVE_TRAVEL and w[3] == pytest.approx(38 / 30 - 1)
+    # a gain that barely moves with damping (a sliding lateral's whole-string zone)
+    assert dmp.wave_travel_warning(None, [top], 0.0, 100e3, damped(98e3)) is None
+    assert dmp.wave_travel_warning(dmp.Damping(hook=True), [top], 0.0, 30e3,
+                                   damped(20e3)) is not None
+    # damped already, or the zone stays below the top: no rerun, no warning
+    n = len(calls)
+    assert dmp.wave_travel_warning(dmp.Damping(mud=True), [top], 0.0, 30e3, damped(1)) is None
+    assert dmp.wave_travel_warning(None, [low], 0.0, 30e3, damped(1)) is None
+    assert len(calls) == n
+
+
+def test_optimiser_reports_the_flag():
+    from aotdrag.analysis.optimize import optimize_position
+    from aotdrag.analysis.placement import Constraints
+    c = _case("")
+    o = optimize_position(c, positions=[300.0], objective="hookload", screen=False,
+                          constraints=Constraints(min_above_bit=None, max_above_bit=None,
+                                                  min_inclination=None), limits=())
+    assert "warnings" in o.to_dict()
+    res = aotdrag_run(o.best_case)
+    z = dmp.reaches_top(res.aot, float(res.mesh.md[0]))
+    d = aotdrag_run(o.best_case.replace(aot_options={
+        **o.best_case.aot_options, "damping": dmp.recommended(c.mud, c.fluid_density)}))
+    shift = (d.hookload - d.base.hookload) / (res.hookload - res.base.hookload) - 1
+    flagged = [w for w in o.warnings if w["code"] == dmp.UNDAMPED_WAVE_TRAVEL]
+    assert bool(flagged) == (z is not None and abs(shift) > dmp.WAVE_TRAVEL_SHIFT)
+
+
+def aotdrag_run(case):
+    from aotdrag import model
+    return model.run(case)
 
 
 def test_case_damping_reaches_model_and_dynamics_alike():

@@ -88,22 +88,17 @@ class DampingIn(_Strict):
     derrick_stiffness: Q | None = None
 
 
-#: ``damping: recommended``: the three terms on with their documented values.
-RECOMMENDED = {"mud": True, "tool_joint_force": "200 N", "hook": True}
-
-
 def damping_of(raw, q, rheology, fluid_density, rig_lines):
     """The :class:`~aotdrag.dynamics.damping.Damping` of a ``damping:`` block (a
-    :class:`DampingIn`; ``recommended`` / ``on`` / true: :data:`RECOMMENDED`; ``off`` /
+    :class:`DampingIn`; ``recommended`` / ``on`` / true:
+    :func:`~aotdrag.dynamics.damping.recommended`; ``off`` /
     false / None: None). ``q(value,
     kind, *path)`` converts to SI naming the field; ``rig_lines`` from ``rig.lines``."""
-    from .dynamics.damping import RECOMMENDED_JOINT_FORCE, Damping
+    from .dynamics.damping import Damping, recommended
     if raw is None or raw is False or raw == "off":    # YAML reads a bare off as false
         return None
     if raw is True or raw in ("recommended", "on"):
-        return Damping(mud=True, rheology=rheology, fluid_density=fluid_density,
-                       joint_force=RECOMMENDED_JOINT_FORCE, hook=True,
-                       **({} if rig_lines is None else {"lines": int(rig_lines)}))
+        return recommended(rheology, fluid_density, rig_lines)
     kw = {}
     for key, attr, kind in (("viscosity", "viscosity", "viscosity"),
                             ("tool_joint_force", "joint_force", "force"),
@@ -127,4 +122,4 @@ def damping_of(raw, q, rheology, fluid_density, rig_lines):
                          f"damping.{key}") from None
 
 
-__all__ = ["NEEDS", "RECOMMENDED", "DampingIn", "FluidIn", "damping_of", "rheology_of"]
+__all__ = ["NEEDS", "DampingIn", "FluidIn", "damping_of", "rheology_of"]

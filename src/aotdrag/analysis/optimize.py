@@ -473,8 +473,15 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
                  "matches": bool(res.hookload == best["hookload_N"]
                                  and res.wob == best["wob_N"]),
                  "warnings": [w.code for w in res.warnings]}
-        from ..dynamics.damping import wave_travel_warning   # issue 20
-        wave = wave_travel_warning(best_case.damping, res.aot, float(res.mesh.md[0]))
+        from ..dynamics import damping as dmp   # issue 20: rests on undamped wave travel?
+
+        def damped_gain(c=best_case):
+            d = dmp.recommended(c.mud, c.fluid_density, c.rig and c.rig.lines)
+            r = model.run(c.replace(aot_options={**c.aot_options, "damping": d}),
+                          bit_depth=bit_depth)
+            return r.hookload - r.base.hookload
+        wave = dmp.wave_travel_warning(best_case.damping, res.aot, float(res.mesh.md[0]),
+                                       res.hookload - res.base.hookload, damped_gain)
         if wave is not None:
             warns.append({"code": wave[0], "md_m": wave[1], "message": wave[2]})
     frame = frame.drop(columns=["_wob"], errors="ignore")

@@ -68,7 +68,8 @@ from ..units import G
 
 __all__ = ["DEFAULT_VISCOSITY", "UNDAMPED_WAVE_TRAVEL", "Damping", "GridDamping",
            "grid_damping", "hook_stiffness", "line_stiffness", "mud_viscosity", "stokes_layer",
-           "viscous_damping", "wall_impedance", "wave_travel_warning"]
+           "reaches_top", "recommended", "viscous_damping", "wall_impedance",
+           "wave_travel_warning"]
 
 #: Viscosity (Pa s) of a case whose mud has no rheology: water's 1 cP, the least any
 #: water- or oil-based drilling fluid has (so the damping it gives is a lower bound).
@@ -262,22 +263,55 @@ def grid_damping(damping: Damping | None, mesh, grid_md, omega,
     return GridDamping(c, f_min, damping.top_spring(block_weight))
 
 
-def wave_travel_warning(damping: Damping | None, zones, top_md: float, tol: float = 1.0):
-    """``(code, md, message)`` of :data:`UNDAMPED_WAVE_TRAVEL` when a tool's zone reaches
-    the top of the string (its top within ``tol`` m of ``top_md``, or the whole string)
-    while no mud viscous damping is on (``damping`` None or ``mud`` off): the gain then
-    rests on waves that travel the string and reflect at a held hook with nothing but
-    friction to damp them (docs/aot-models.md, "Damping beyond friction"). None
-    otherwise."""
+#: Relative change of the gain with :func:`recommended` damping beyond which an optimum
+#: whose zone reaches the top is said to rest on undamped wave travel: the models' own
+#: accuracy target against the coupled dynamics (issue 20, "within 5 %").
+WAVE_TRAVEL_SHIFT = 0.05
+
+
+def recommended(rheology=None, fluid_density=1000.0, lines=None) -> Damping:
+    """``damping: recommended``: the mud's viscous damping (its rheology, else 1 cP),
+    :data:`RECOMMENDED_JOINT_FORCE` per tool joint and the hook (D2)."""
+    return Damping(mud=True, rheology=rheology, fluid_density=float(fluid_density),
+                   joint_force=RECOMMENDED_JOINT_FORCE, hook=True,
+                   **({} if lines is None else {"lines": int(lines)}))
+
+
+def reaches_top(zones, top_md: float, tol: float = 1.0):
+    """The first active zone that reaches the top of the string (its top within ``tol`` m
+    of ``top_md``, or the whole string), else None."""
+    for z in zones:
+        top = getattr(z, "zone_top_m", None)
+        if getattr(z, "active", True) and (getattr(z, "whole_string", False)
+                                           or (top is not None and top <= top_md + tol)):
+            return z
+    return None
+
+
+def wave_travel_warning(damping: Damping | None, zones, top_md: float, gain: float,
+                        gain_damped):
+    """``(code, md, message, shift)`` of :data:`UNDAMPED_WAVE_TRAVEL`, or None.
+
+    Said when (1) a tool's zone reaches the top of the string (:func:`reaches_top`), (2)
+    friction is the only damping (``damping`` None, or no ``mud``), and (3) the hookload
+    gain ``gain`` (N) moves by more than :data:`WAVE_TRAVEL_SHIFT` once the
+    :func:`recommended` damping is on: ``gain_damped()`` returns that gain (N; called only
+    when (1) and (2) hold). A zone over the whole string of a sliding lateral is common
+    and its gain barely moves with damping (docs/aot-models.md, "Damping beyond
+    friction"); a tool in a vertical, whose gain rests on waves reflected at a held hook,
+    moves by tens of per cent.
+    """
     if damping is not None and damping.mud:
         return None
-    for z in zones:
-        if not getattr(z, "active", True):
-            continue
-        top = getattr(z, "zone_top_m", None)
-        if getattr(z, "whole_string", False) or (top is not None and top <= top_md + tol):
-            return (UNDAMPED_WAVE_TRAVEL, float(z.md_m),
-                    f"the zone of {z.name or 'the tool'} at MD {z.md_m:,.0f} m reaches the "
-                    "top of the string: the gain rests on undamped wave travel (friction "
-                    "is the only damping; set damping: recommended to see how it moves)")
-    return None
+    z = reaches_top(zones, top_md)
+    if z is None:
+        return None
+    damped = float(gain_damped())
+    shift = damped / gain - 1.0 if gain else math.inf
+    if not abs(shift) > WAVE_TRAVEL_SHIFT:
+        return None
+    return (UNDAMPED_WAVE_TRAVEL, float(z.md_m),
+            f"the zone of {z.name or 'the tool'} at MD {z.md_m:,.0f} m reaches the top of "
+            f"the string and its hookload gain moves by {100 * shift:+.0f} % (from "
+            f"{gain / 1e3:,.1f} to {damped / 1e3:,.1f} kN) with damping: recommended: the "
+            "optimum rests on undamped wave travel (friction is the only damping)", shift)
