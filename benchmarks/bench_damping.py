@@ -86,13 +86,14 @@ def compare(case):
             "periods": int(row.periods), "seconds": time.perf_counter() - t0}
 
 
-def optimum(case, free):
+def optimum(case, free, positions=None):
     from aotdrag.analysis.optimize import optimize_position
     from aotdrag.analysis.placement import Constraints
     t0 = time.perf_counter()
     cons = Constraints(min_above_bit=None, max_above_bit=None, min_inclination=None) \
         if free else None
-    opt = optimize_position(case, objective="hookload", constraints=cons, limits=())
+    opt = optimize_position(case, positions=positions, objective="hookload", constraints=cons,
+                            limits=())
     b = opt.best or {}
     return {"constraints": "none" if free else "default", "best_position_m":
             b.get("position_m"), "best_md_m": b.get("md_m"),
@@ -134,6 +135,13 @@ def main(argv=None):
                 print(json.dumps(rec), flush=True)
                 with out.open("a") as f:
                     f.write(json.dumps(rec) + "\n")
+        # the placement (138 m MD, in the vertical) as the only candidate
+        for s in ("off", "all"):
+            rec = {"optimize": "6.5 km lateral, the tool at 138 m MD only", "setting": s,
+                   **optimum(with_damping(case, damping_of(s, case)), True, [6362.0])}
+            print(json.dumps(rec), flush=True)
+            with out.open("a") as f:
+                f.write(json.dumps(rec) + "\n")
 
 
 def summary(path):
