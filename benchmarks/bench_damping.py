@@ -35,8 +35,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import aotdrag  # noqa: E402
-from aotdrag.dynamics.damping import RECOMMENDED_JOINT_FORCE, Damping  # noqa: E402
+import aotdrag
+from aotdrag.dynamics.damping import RECOMMENDED_JOINT_FORCE, Damping
 
 SETTINGS = ("off", "mud", "joints", "hook", "all")
 
@@ -156,7 +156,7 @@ def summary(path):
     for name, d in by.items():
         off = d.get("off")
         for s, r in d.items():
-            def shift(key):
+            def shift(key, r=r, off=off):
                 return 100 * (r[key] / off[key] - 1) if off and off[key] else math.nan
             gap = 100 * (r["gain_model_N"] / r["gain_dynamic_tnd_N"] - 1)
             print(f"{name[:40]:40s} {s:6s} model {r['gain_model_N'] / 1e3:7.1f} kN "

@@ -189,8 +189,9 @@ def test_no_damping_is_bit_identical():
 # ---------------------------------------------------------------------------------------
 
 def _case(block, rig=""):
-    import aotdrag
     from test_limits_wells import lateral_text
+
+    import aotdrag
     return aotdrag.load_case(lateral_text(total_md=2500.0, kop=500.0, aot_model="harmonic")
                              + block + rig)
 

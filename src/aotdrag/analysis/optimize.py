@@ -473,7 +473,7 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
                  "matches": bool(res.hookload == best["hookload_N"]
                                  and res.wob == best["wob_N"]),
                  "warnings": [w.code for w in res.warnings]}
-        from ..dynamics import damping as dmp   # issue 20: rests on undamped wave travel?
+        from ..dynamics import damping as dmp  # issue 20: rests on undamped wave travel?
 
         def damped_gain(c=best_case):
             d = dmp.recommended(c.mud, c.fluid_density, c.rig and c.rig.lines)

@@ -66,10 +66,22 @@ import numpy as np
 from ..errors import InputError
 from ..units import G
 
-__all__ = ["DEFAULT_VISCOSITY", "UNDAMPED_WAVE_TRAVEL", "Damping", "GridDamping",
-           "grid_damping", "hook_stiffness", "line_stiffness", "mud_viscosity", "stokes_layer",
-           "reaches_top", "recommended", "viscous_damping", "wall_impedance",
-           "wave_travel_warning"]
+__all__ = [
+    "DEFAULT_VISCOSITY",
+    "UNDAMPED_WAVE_TRAVEL",
+    "Damping",
+    "GridDamping",
+    "grid_damping",
+    "hook_stiffness",
+    "line_stiffness",
+    "mud_viscosity",
+    "reaches_top",
+    "recommended",
+    "stokes_layer",
+    "viscous_damping",
+    "wall_impedance",
+    "wave_travel_warning",
+]
 
 #: Viscosity (Pa s) of a case whose mud has no rheology: water's 1 cP, the least any
 #: water- or oil-based drilling fluid has (so the damping it gives is a lower bound).
@@ -311,7 +323,7 @@ def wave_travel_warning(damping: Damping | None, zones, top_md: float, gain: flo
     if not abs(shift) > WAVE_TRAVEL_SHIFT:
         return None
     return (UNDAMPED_WAVE_TRAVEL, float(z.md_m),
-            f"the zone of {z.name or 'the tool'} at MD {z.md_m:,.0f} m reaches the top of "
+            (f"the zone of {z.name or 'the tool'} at MD {z.md_m:,.0f} m reaches the top of "
             f"the string and its hookload gain moves by {100 * shift:+.0f} % (from "
             f"{gain / 1e3:,.1f} to {damped / 1e3:,.1f} kN) with damping: recommended: the "
-            "optimum rests on undamped wave travel (friction is the only damping)", shift)
+             "optimum rests on undamped wave travel (friction is the only damping)"), shift)

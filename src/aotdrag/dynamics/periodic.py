@@ -195,7 +195,9 @@ class AxialProblem:
     (:class:`~aotdrag.dynamics.axial.NodeFriction`: mass, tributary length, friction
     bounds, free flags, kernel mode).  Per excited tool: tool_nodes, force (N), omega
     (rad/s), phase (rad).  speed: steady slip velocity (ROP, trip speed; m/s); top, bottom:
-    ``"fixed"`` or ``"free"``; window (s), dt (s), steps (per window).
+    ``"fixed"`` or ``"free"`` (top ``"hook"``: free on the spring k_top, N/m, with the
+    block's mass in the node's); window (s), dt (s), steps (per window); damping: viscous
+    damping per unit length per element (N s/m per m) or None.
     """
 
     h: np.ndarray

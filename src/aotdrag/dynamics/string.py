@@ -46,7 +46,10 @@ friction capacity ``int mu f_n ds`` (mu_s, mu_d, mu_ref and v0 load-weighted).
 
 Boundary conditions
 -------------------
-Top (node 0): ``"fixed"`` (held by the hook) by default, or ``"free"``.  Bit: free by
+Top (node 0): ``"fixed"`` (held by the hook) by default, or ``"free"``; with the case's
+``damping: {hook: true}`` a spring-mass (``"hook"``: the drilling line and derrick with the
+block's mass, :mod:`aotdrag.dynamics.damping`, which also gives the mud's viscous damping
+and the tool joints' contact).  Bit: free by
 default for *every* operation.  The static T&D of an on-bottom operation imposes the WOB
 (the bit tension is -WOB whatever the friction) and lets the hookload change; in the
 relative problem (displacement relative to the static state) an imposed constant bit force
@@ -224,8 +227,10 @@ class StringDynamics(RunState):
     ``node``, ``force_N``, ``frequency_Hz``, ``phase_rad``); ``influence_length``,
     ``u_max``: those of the first.  Run data: periods (windows run incl. the statistics window),
     converged, envelope_change (last relative change), dt (s), steps_per_window,
-    window (s), n_steps, wall_time (s), excitation_work / friction_work (J, last window),
-    element_length (target, m), top, bottom, axial_speed (m/s), added_mass.
+    window (s), n_steps, wall_time (s), excitation_work / friction_work / viscous_work (J,
+    last window), element_length (target, m), top (``"hook"`` with the hook's compliance),
+    bottom, axial_speed (m/s), added_mass; ``hook`` ((k N/m, M kg) or None) and ``damping``
+    (the :class:`~aotdrag.dynamics.damping.Damping` described, or None).
     """
 
     md: np.ndarray
