@@ -218,7 +218,7 @@ def test_case_damping_block_and_refusals():
     assert "damping.mudd" in str(e.value.field) + e.value.message
     with pytest.raises(InputError) as e:
         _case("damping: {tool_joint_force: -5 N}\n")
-    assert e.value.field == "damping.tool_joint_force"
+    assert e.value.field == "damping.tool_joint_force" and e.value.line is not None
 
 
 def test_optimiser_flag_rule():
@@ -274,6 +274,9 @@ def test_case_damping_reaches_model_and_dynamics_alike():
     cmp = compare_depth(c, coupled_iterations=0)
     dyn, row = cmp.dynamic, cmp.row
     assert dyn.top == "hook" and dyn.hook[1] == dmp.DEFAULT_BLOCK_MASS
+    assert dyn.damping["mud"] and dyn.damping["joint_force_N"] == dmp.RECOMMENDED_JOINT_FORCE
+    from aotdrag.cli.dynamic import dynamic_json
+    assert dynamic_json(c, cmp)["damping"] == dyn.damping
     assert dyn.viscous_work < 0
     assert dyn.excitation_work == pytest.approx(-(dyn.friction_work + dyn.viscous_work),
                                                 rel=1e-2)

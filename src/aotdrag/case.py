@@ -577,7 +577,8 @@ def _build(raw: CaseIn, doc, where: _Where, base_dir) -> Case:
                  "stop": None if b.stop is None else q(b.stop, "length", "broomstick", "stop"),
                  "step": q(b.step, "length", "broomstick", "step"),
                  "friction_factors": b.friction_factors}
-    damping = damping_of(raw.damping, q, mud, fluid_density, raw.rig and raw.rig.lines)
+    damping = wrap(("damping",), damping_of, raw.damping, q, mud, fluid_density,
+                   raw.rig and raw.rig.lines)
     return Case(name=raw.name, survey=survey, wellbore=wellbore, string=string,
                 fluid_density=fluid_density, operation=operation, model=raw.model.string,
                 element_length=element_length, aot_model=am.kind,

@@ -70,7 +70,7 @@ def dynamic_json(case, cmp) -> dict:
                    "dynamic": row.time_dynamic_coupled_s if coupled
                    else row.time_dynamic_s},
         "coupled_iterations": row.coupled_iterations, "converged": bool(dyn.converged),
-        "tools": tools})
+        "damping": dyn.damping, "tools": tools})
 
 
 def dynamic(
