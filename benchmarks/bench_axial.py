@@ -123,7 +123,7 @@ def bench_kernel(n_nodes, node_steps=2e8, full=False):
     st = _stats(n_nodes)
     state = (a["u"], a["v"])
     nodes = (a["cf"], a["free"], a["dvs"], a["bs"], a["bd"], a["bx"], a["iv0"],
-             np.zeros(n_nodes), np.ones(n_nodes))
+             np.zeros(n_nodes), np.zeros(0))
     tools = (np.array([n_nodes // 2]), np.array([1e4]), np.array([400.0]), np.zeros(1))
     advance_period(0, full, state, nodes, a["ke"], tools, 0.0, 0.0, 0.0, dt, 2, st)  # warm
     best = math.inf

@@ -184,9 +184,12 @@ def _project(Vs, bs, bd, bx, iv0, vreg, vr, mode):
 @njit(inline="always", error_model="numpy", fastmath=False)
 def _nodes(mode, full, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vr, vreg, rop,
            dt, umin, umax, usum, vmin, vmax, fsum, wsum, dmp, vsum):
+    # dmp is empty without viscous damping: the undamped loop reads no extra array
+    damped = dmp.shape[0] == nn
     for i in range(nn):
         vo = v[i]
-        Vs = rop + vo * dmp[i] + cf[i] * (Np[i + 1] - Np[i] + fext[i]) + dvs[i]
+        Vs = rop + (vo * dmp[i] if damped else vo) + cf[i] * (Np[i + 1] - Np[i] + fext[i]) \
+            + dvs[i]
         Vn = _project(Vs, bs[i], bd[i], bx[i], iv0[i], vreg, vr[i], mode)
         vn = (Vn - rop) * free[i]
         v[i] = vn
@@ -199,11 +202,12 @@ def _nodes(mode, full, nn, u, v, Np, fext, cf, free, dvs, bs, bd, bx, iv0, vr, v
             vmin[i] = min(vmin[i], vn)
             vmax[i] = max(vmax[i], vn)
             # impulses per mass of the undamped update: (1 + a) times the scaled ones
-            sc = 2.0 / (1.0 + dmp[i])
+            sc = 2.0 / (1.0 + dmp[i]) if damped else 1.0
             df = (Vn - Vs + dvs[i]) * free[i] * sc
             fsum[i] += df
             wsum[i] += df * (vo + vn)
-            vsum[i] += (sc - 1.0) * (vo + vn) * (vo + vn) * 0.5
+            if damped:
+                vsum[i] += (sc - 1.0) * (vo + vn) * (vo + vn) * 0.5
 
 
 @njit(cache=True, error_model="numpy", fastmath=False)
@@ -222,8 +226,9 @@ def advance_period(mode, full, state, nodes, ke, tools, rop, vreg, t0, dt, nstep
         cf = dt/m_i, free (1.0 or 0.0), dvs = dt mu_ref N_i/m_i, bs = dt mu_s N_i/m_i,
         bd = dt mu_d N_i/m_i, bx = dt (mu_s - mu_d) N_i/m_i, iv0 = 1/V0, vr = surface
         speed of rotation (m/s; read by modes 4, 5 only), dmp = (1 - a_i)/(1 + a_i) with
-        a_i = c_i dt / (2 m_i) of the node's viscous damping c_i (N s/m); cf, dvs, bs,
-        bd, bx are then divided by 1 + a_i (module docstring, "Viscous damping").
+        a_i = c_i dt / (2 m_i) of the node's viscous damping c_i (N s/m; an empty array:
+        none); cf, dvs, bs, bd, bx are then divided by 1 + a_i (module docstring, "Viscous
+        damping and the hook").
     ke : EA/h per element, N/m.
     tools : ``(aot_nodes, force, omega, phase)``: tool j adds force[j] sin(omega[j] t +
         phase[j]) at node aot_nodes[j] (tools may share a node and differ in frequency).
@@ -356,7 +361,7 @@ class NodeFriction:
     def kernel(self) -> tuple:
         """The ``nodes`` tuple of :func:`advance_period`."""
         vr = np.zeros_like(self.cf) if self.vr is None else self.vr
-        dmp = np.ones_like(self.cf) if self.dmp is None else self.dmp
+        dmp = np.zeros(0) if self.dmp is None else self.dmp     # empty: undamped loop
         return (self.cf, self.free, self.dvs, self.bs, self.bd, self.bx, self.iv0, vr, dmp)
 
     @property
