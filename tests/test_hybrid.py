@@ -24,8 +24,15 @@ from aotdrag.aot import models as aot_models
 from aotdrag.aot.models import hybrid
 
 
-def _well(friction="0.3", tools=((50, 8, 20),), rop=30, kop=300, lateral=1500):
+def _well(friction="0.3", tools=((50, 8, 20),), rop=30, kop=300, lateral=1500,
+          aot_model="hybrid"):
     """A build-and-lateral 6 3/4 in well, tools (m above the bit, klbf, Hz), slide."""
+    return aotdrag.load_case(_text(friction, tools, rop, kop, lateral, aot_model))
+
+
+def _text(friction="0.3", tools=((50, 8, 20),), rop=30, kop=300, lateral=1500,
+          aot_model="hybrid"):
+    """The YAML of :func:`_well`."""
     comps = ["  - {name: bit, length: 0.3 m, od: 6.75 in, id: 0 in, linear_mass: 100 kg/m}",
              ("  - {name: BHA, length: 20 m, od: 4.75 in, id: 2.75 in, "
               "linear_mass: 59.66 kg/m}")]
@@ -38,7 +45,7 @@ def _well(friction="0.3", tools=((50, 8, 20),), rop=30, kop=300, lateral=1500):
         top = d + 1.5
     comps.append(f"  - {{name: DP, length: to surface, {dp}}}")
     total = kop + 900 + lateral
-    return aotdrag.load_case(
+    return (
         "name: cheap\ntrajectory:\n  generator: {kind: build_lateral, "
         f"kop: {kop} m, build_rate: 3 deg/30m, lateral_inclination: 90 deg, "
         f"total_md: {total} m, step: 30 m}}\nwellbore:\n"
@@ -46,11 +53,14 @@ def _well(friction="0.3", tools=((50, 8, 20),), rop=30, kop=300, lateral=1500):
         f"  - {{kind: open, bottom: {total + 50} m, diameter: 6.75 in, friction: {friction}}}\n"
         "fluid: {density: 1.2 sg}\nstring:\n" + "\n".join(comps) + "\n"
         f"operation: {{mode: slide, bit_depth: {total - 5} m, wob: 5 klbf, rop: {rop} ft/h}}\n"
-        "model: {string: soft, element_length: 4 m}\naot_model: hybrid\n")
+        f"model: {{string: soft, element_length: 4 m}}\naot_model: {aot_model}\n")
 
 
 TWO_TOOLS = {"tools": ((50, 8, 16), (600, 8, 20))}
 AT_REST = {"rop": 0}
+#: one tool 150 m above the bit (quarter-wave ratio 2.4: no check fires); the default
+#: well's tool, 50 m above the bit at 20 Hz, has 0.81 (``bit_resonance``)
+AWAY = {"tools": ((150, 8, 20),)}
 
 
 def _gain(case, kind="hybrid", **options):
@@ -119,20 +129,17 @@ def test_at_rest_zone_and_gain_are_the_time_domains():
 
 
 @pytest.mark.parametrize("kw, expect", [
-    ({}, ()),                                                        # Coulomb, one tool
+    (AWAY, ()),                                                      # Coulomb, one tool
+    ({}, ("bit_resonance",)),
     (TWO_TOOLS, ("several_tools",)),
-    (AT_REST, ("at_rest",)),
-    ({"friction": "{static: 0.33, dynamic: 0.28, v0: 0.03 m/s}"}, ("static_peak",)),
+    (AT_REST, ("at_rest", "bit_resonance")),
+    ({"friction": "{static: 0.33, dynamic: 0.28, v0: 0.03 m/s}", **AWAY}, ("static_peak",)),
+    ({"tools": ((30, 8, 10),)}, ()),                                 # ratio 0.16
 ])
 def test_the_automatic_choice(kw, expect):
     """The time domain where the harmonic model signals a limit, and only there; elsewhere
     the hybrid is the harmonic model exactly (same coefficients)."""
-    case = _well(**kw)
-    mesh = model.mesh_of(case)
-    op = case.operation
-    base = model.static_tnd(case, mesh, op)
-    tools = [a for a in mesh.aots if a.active]
-    ctx = aot_models.context("hybrid", mesh, op, base.contact_force, tools)
+    ctx = _context(_well(**kw))
     assert tuple(hybrid.a_priori_reasons(ctx)) == expect
     if expect:
         return                              # the time-domain runs are the tests above
@@ -140,9 +147,112 @@ def test_the_automatic_choice(kw, expect):
         warnings.simplefilter("ignore", RuntimeWarning)
         out = hybrid.friction(ctx)
         h = aot_models.get("harmonic").friction(
-            aot_models.context("harmonic", mesh, op, base.contact_force, tools))
+            dataclasses.replace(ctx, settings=aot_models.get("harmonic").settings()))
     assert out.diagnostics["time_domain"] is False and not out.diagnostics["reasons"]
     np.testing.assert_array_equal(out.mu_axial, h.mu_axial)
+
+
+def _context(case, options=None):
+    mesh = model.mesh_of(case)
+    op = case.operation
+    base = model.static_tnd(case, mesh, op)
+    return aot_models.context("hybrid", mesh, op, base.contact_force,
+                              [a for a in mesh.aots if a.active], options)
+
+
+def test_the_bit_resonance_check_routes_the_near_bit_tool_to_the_time_domain():
+    """A tool 50 m above the free bit at 20 Hz: the string below it near its quarter-wave
+    resonance (4 f tau = 0.81). The harmonic model is +6.6 % of the coupled dynamics there
+    (measured), the hybrid's time-domain solve -1.4 %: the check is what routes it."""
+    case = _well()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        ref = compare_depth(dataclasses.replace(case, aot_model="averaged"),
+                            coupled_iterations=3).row["gain_dynamic_coupled_N"]
+    g, res = _gain(case)
+    g_h, _ = _gain(case, "harmonic")
+    assert res.warm_start.u is not None                 # it solved in time
+    assert abs(g / ref - 1) < 0.03
+    assert abs(g_h / ref - 1) > abs(g / ref - 1) + 0.03
+
+
+def test_the_bit_resonance_ratio_is_the_quarter_wave_travel_time():
+    """4 f tau scales with the frequency, grows with the tool's distance from the bit, and
+    is 4 f sum(h / c) over the mesh below the tool (an independent sum over elements)."""
+    from aotdrag.aot.models.hybrid import bit_resonance_ratio
+    mesh = model.mesh_of(_well())
+    tool = [a for a in mesh.aots if a.active]
+    r = bit_resonance_ratio(mesh, tool)
+    doubled = [dataclasses.replace(tool[0], frequency=2 * tool[0].frequency)]
+    assert bit_resonance_ratio(mesh, doubled) == pytest.approx(2 * r, rel=1e-12)
+    c = np.sqrt(np.asarray(mesh.ea) / np.asarray(mesh.mass))
+    below = np.asarray(mesh.md[:-1]) >= tool[0].md - 1e-9
+    expect = 4 * tool[0].frequency * np.sum(np.asarray(mesh.h)[below] / c[below])
+    assert r == pytest.approx(expect, rel=0.05)          # the tool's element split apart
+    far = model.mesh_of(_well(**AWAY))
+    assert bit_resonance_ratio(far, [a for a in far.aots if a.active]) > 2 * r
+
+
+def test_the_reduced_driver_reaches_the_dynamics_drivers_periodic_answer(two_tools):
+    """The reduced driver (mean motion projected out, stop on the mean friction) and the
+    dynamics' own driver (run to the periodic envelope) on the same grid give the same
+    coupled gain, and from rest or from the harmonic solution at t = 0 (measured 0.02 %
+    apart on the resonant well), in fewer windows."""
+    case, _ = two_tools
+    g, r = _gain(case)
+    g_p, r_p = _gain(case, driver="periodic")
+    g_s, _ = _gain(case, start="harmonic")
+    assert abs(g / g_p - 1) < 0.005
+    assert abs(g_s / g - 1) < 0.005
+    ctx = _context(case)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        reduced = hybrid.friction(ctx).diagnostics["windows"]
+        plain = hybrid.friction(dataclasses.replace(ctx, settings=hybrid.HybridSettings(
+            driver="periodic"))).diagnostics["windows"]
+    assert reduced < plain
+
+
+def test_the_mean_balance_solve_is_k_u_equal_f():
+    """static_mean solves the stiffness system of the problem's free nodes: K u = F with
+    u = 0 at the fixed top (a dense assembly of K checks it)."""
+    from aotdrag.aot.models.hybrid_solve import static_mean
+    from aotdrag.dynamics.periodic import AxialProblem, Bar, Drive
+    rng = np.random.default_rng(3)
+    n = 12
+    ea = rng.uniform(1e8, 5e8, n)
+    problem = AxialProblem.build(Bar(rng.uniform(2, 6, n), ea, 30.0, 100.0, 0.3, 0.3),
+                                 Drive(n // 2, 1e4, 60.0))
+    force = rng.normal(0, 1e3, n + 1)
+    u = static_mean(problem, force)
+    K = np.zeros((n + 1, n + 1))
+    for e, k in enumerate(problem.ke):
+        K[e:e + 2, e:e + 2] += k * np.array([[1, -1], [-1, 1]])
+    assert u[0] == 0.0
+    np.testing.assert_allclose((K @ u)[1:], force[1:], rtol=1e-9, atol=1e-9 * abs(force).max())
+
+
+def test_case_options_round_trip_and_bad_values_name_the_field():
+    from aotdrag.aot.models.protocol import settings_from
+    from aotdrag.errors import InputError
+    text = _text(aot_model="{kind: hybrid, time_domain: always, start: harmonic, "
+                 "elements_per_wavelength: 30, tol: 0.002, max_windows: 500}")
+    case = aotdrag.load_case(text)
+    s = settings_from(hybrid.HybridSettings, case.aot_options)
+    assert (s.time_domain, s.start, s.elements_per_wavelength, s.tol, s.max_windows) == \
+        ("always", "harmonic", 30, 0.002, 500)
+    assert case.aot_model_settings()["elements_per_wavelength"] == 30
+    for bad, field in (("time_domain: sometimes", "time_domain"),
+                       ("elements_per_wavelength: 5", "elements_per_wavelength"),
+                       ("tol: 0", "tol"), ("max_windows: 2.5", "max_windows"),
+                       ("start: warm", "start")):
+        with pytest.raises(InputError, match=field):
+            aotdrag.load_case(_text(aot_model=f"{{kind: hybrid, {bad}}}"))
+    for bad, field in (({"elements_per_wavelength": 0}, "elements_per_wavelength"),
+                       ({"tol": 2.0}, "tol"), ({"max_windows": 1}, "max_windows"),
+                       ({"driver": "fast"}, "driver")):
+        with pytest.raises(InputError, match=field):
+            hybrid.friction(_context(_well(**AWAY), bad))
 
 
 def test_never_is_the_harmonic_model_and_bad_settings_name_the_field():

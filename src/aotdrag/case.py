@@ -23,6 +23,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 
 from . import guards
 from .aot import MODELS as AOT_MODELS
+from .aot.models.hybrid import CASE_OPTIONS as HYBRID_OPTIONS
 from .case_mud import FluidIn, rheology_of
 from .case_trajectory import Q, TrajectoryIn, survey_of, tortuosity_of
 from .case_trajectory import Strict as _Strict
@@ -156,6 +157,11 @@ class AotModelIn(_Strict):
     constants: str | dict | None = None   # Eq. 11 alpha, beta, a, b: file or mapping
     harmonics: Annotated[int, Field(ge=1, le=15)] | None = None   # harmonic: H (default model's)
     eta: Annotated[float, Field(gt=0, le=0.5)] | None = None   # harmonic: sign regularisation
+    time_domain: Literal["auto", "always", "never"] | None = None   # hybrid: HYBRID_OPTIONS
+    start: Literal["rest", "harmonic"] | None = None
+    elements_per_wavelength: Annotated[float, Field(ge=10, le=400)] | None = None
+    tol: Annotated[float, Field(gt=0, lt=1)] | None = None
+    max_windows: Annotated[int, Field(ge=3, le=100000)] | None = None
 
 
 class BroomstickIn(_Strict):
@@ -305,9 +311,11 @@ class Case:
         the defaults of the ``harmonic`` model where the case sets none)."""
         o, kind = self.aot_options or {}, self.aot_model
         keys = {"harmonic": ("harmonics", "eta"), "uniform": ("factor",),
+                "hybrid": ("harmonics", "eta"),
                 "averaged": ("profile", "cut"), "wicks": ("profile", "cut")}.get(kind, ())
         default = {"harmonics": harmonics, "eta": eta}
         out = {"kind": kind, **{k: default.get(k) if o.get(k) is None else o[k] for k in keys}}
+        out |= {k: o[k] for k in HYBRID_OPTIONS if kind == "hybrid" and o.get(k) is not None}
         if kind in ("averaged", "wicks"):
             out["constants"] = "shipped" if o.get("constants") is None else "case"
         return out
@@ -577,8 +585,8 @@ def _build(raw: CaseIn, doc, where: _Where, base_dir) -> Case:
                 element_length=element_length, aot_model=am.kind,
                 aot_options={"factor": am.factor, "profile": am.profile, "cut": am.cut,
                              "constants": _constants(am.constants, base_dir, where),
-                             **{k: v for k, v in (("harmonics", am.harmonics),
-                                                  ("eta", am.eta)) if v is not None}},
+                             **{k: getattr(am, k) for k in ("harmonics", "eta", *HYBRID_OPTIONS)
+                                if getattr(am, k) is not None}},
                 broomstick=broom, rig=None if raw.rig is None else Rig(**raw.rig.model_dump()),
                 mud=mud, source=source, warnings=tuple(warnings),
                 tortuosity=tortuosity_of(raw.trajectory, q),

@@ -9,14 +9,21 @@ V_g0 feeds the waves in the far tail, which no Coulomb U(x) carries), several to
 (``tools`` > 1: tools at different frequencies beat, and the slips add in time, not by a
 rule), a multi-harmonic solve that collapsed (``fallbacks``) or did not converge, and the
 string at rest (no slip, no rotation: the describing function's zone is 36 % long, see
-``docs/aot-models.md``, "The single harmonic in the quasi-static limit").
+``docs/aot-models.md``, "The single harmonic in the quasi-static limit"). One more check
+is this model's own: the string below the lowest tool near its quarter-wave resonance
+with the free bit (``bit_resonance``, :func:`bit_resonance_ratio`), where the harmonic
+model was measured at the edge of 5 % (near-bit tools on 3D wells, docs/aot-models.md,
+"Third round").
 
 There, and only there (``time_domain: auto``), this model integrates Eq. 3 with the exact
 Eq. 1 friction (the explicit central-difference kernel with node-local stick/slip
 projection of :mod:`aotdrag.dynamics.periodic`, the physics of ``aotdrag dynamic``) on a
 grid coarser than the reference's (:data:`HYBRID_ELEMENTS_PER_WAVELENGTH` elements per
 shortest excitation wavelength against the reference's 40 or the case's mesh), over the
-tools' common period, started from the harmonic solution synthesised at t = 0
+tools' common period (by the reduced driver of :mod:`.hybrid_solve`: the slow mean
+motion projected out at the start, a stop on the window-mean friction the T&D reads; with
+velocity weakening by the dynamics' own driver), started from rest or from the harmonic
+solution synthesised at t = 0
 (u = Re sum_k U_k, u' = Re sum_k i k omega U_k, summed over the tools; the harmonic
 balance and the kernel share the excitation F_e sin(omega t)), and on the coupling's later
 passes from the previous pass's periodic state. The coefficient change per element is the
@@ -43,10 +50,13 @@ from . import harmonic
 from .parameters import limit_warning, parameter
 from .protocol import AotContext, AotFriction, AotModel
 
-__all__ = ["HYBRID_ELEMENTS_PER_WAVELENGTH", "HYBRID_TOL", "MODEL", "HybridSettings",
-           "HybridWarmStart", "a_priori_reasons", "common_period", "friction", "hybrid_straight",
+__all__ = ["CASE_OPTIONS", "HYBRID_ELEMENTS_PER_WAVELENGTH", "HYBRID_TOL", "MODEL", "HybridSettings",
+           "HybridWarmStart", "RESONANCE_BAND", "a_priori_reasons", "bit_resonance_ratio", "common_period", "friction", "hybrid_straight",
            "needs_time_domain", "time_domain_grid"]
 
+#: The keys of a case's ``aot_model:`` mapping (``aotdrag.case``) that set
+#: :class:`HybridSettings` (docs/case-file.md).
+CASE_OPTIONS = ("time_domain", "start", "elements_per_wavelength", "tol", "max_windows")
 #: Elements per shortest excitation wavelength of the reduced time-domain grid.
 HYBRID_ELEMENTS_PER_WAVELENGTH = parameter("hybrid", "elements_per_wavelength")
 #: Periodic-regime tolerance of the reduced time-domain solve (relative envelope change
@@ -54,6 +64,14 @@ HYBRID_ELEMENTS_PER_WAVELENGTH = parameter("hybrid", "elements_per_wavelength")
 HYBRID_TOL = parameter("hybrid", "tol")
 #: Most windows of one reduced time-domain solve.
 HYBRID_MAX_WINDOWS = int(parameter("hybrid", "max_windows"))
+#: Windows whose end state the reduced driver projects onto the mean balance
+#: (:mod:`.hybrid_solve`), and the first of them on a first pass (on a warm pass: 2).
+HYBRID_PROJECTION_WINDOWS = int(parameter("hybrid", "projection_windows"))
+HYBRID_PROJECTION_START = int(parameter("hybrid", "projection_start"))
+HYBRID_PROJECTION_WARM = int(parameter("hybrid", "projection_windows_warm"))
+#: The band of the lowest tool's quarter-wave ratio (:func:`bit_resonance_ratio`) where
+#: the harmonic model is outside what it was verified on (``bit_resonance``).
+RESONANCE_BAND = (parameter("hybrid", "resonance_low"), parameter("hybrid", "resonance_high"))
 
 
 @dataclass(frozen=True)
@@ -66,7 +84,10 @@ class HybridSettings:
     :func:`a_priori_reasons`) or from the ``"harmonic"`` solution at t = 0.
     elements_per_wavelength : of the reduced grid (None:
     :data:`HYBRID_ELEMENTS_PER_WAVELENGTH`). tol : periodic-regime tolerance (None:
-    :data:`HYBRID_TOL`). max_windows : (None: :data:`HYBRID_MAX_WINDOWS`)."""
+    :data:`HYBRID_TOL`). max_windows : (None: :data:`HYBRID_MAX_WINDOWS`).
+    driver : ``"reduced"`` (:func:`.hybrid_solve.run_reduced`; the dynamics' driver
+    where Eq. 1 weakens with velocity) or ``"periodic"`` (always the dynamics' driver,
+    :func:`aotdrag.dynamics.periodic.run_periodic`)."""
 
     harmonics: int | None = None
     eta: float | None = None
@@ -77,6 +98,7 @@ class HybridSettings:
     elements_per_wavelength: float | None = None
     tol: float | None = None
     max_windows: int | None = None
+    driver: str = "reduced"
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +112,31 @@ class HybridWarmStart:
     v: np.ndarray | None = None
     zones: tuple = ()
     mu_tangential: np.ndarray | None = None
+
+
+def bit_resonance_ratio(mesh, tools) -> float:
+    """The lowest tool's quarter-wave ratio 4 f tau (-): tau = int dx / c (s) the axial
+    wave's travel time from the tool to the bit over the mesh elements below it (c =
+    sqrt(EA / rho A) per element), f its frequency (Hz). 1 is the quarter-wave resonance
+    of the string below the tool with a free bit (f = 1 / (4 tau)); 0 with no tool."""
+    tools = [a for a in tools if a.force > 0]
+    if not tools:
+        return 0.0
+    a = max(tools, key=lambda t: t.md)
+    md = np.asarray(mesh.md, float)
+    h = np.asarray(mesh.h, float)
+    c = np.sqrt(np.asarray(mesh.ea, float) / np.asarray(mesh.mass, float))
+    # the part of each element below the tool
+    below = np.clip(md[1:] - np.maximum(md[:-1], a.md), 0.0, h)
+    return float(4.0 * a.frequency * np.sum(below / c))
+
+
+def _resonance(ctx: AotContext) -> list[str]:
+    """``["bit_resonance"]`` when the string below the lowest tool is near its quarter-wave
+    resonance with the free bit (:func:`bit_resonance_ratio` in :data:`RESONANCE_BAND`),
+    else ``[]``."""
+    r = bit_resonance_ratio(ctx.mesh, ctx.tools)
+    return ["bit_resonance"] if RESONANCE_BAND[0] <= r <= RESONANCE_BAND[1] else []
 
 
 def needs_time_domain(diagnostics, op) -> list[str]:
@@ -111,7 +158,10 @@ def needs_time_domain(diagnostics, op) -> list[str]:
 
 def a_priori_reasons(ctx: AotContext) -> list[str]:
     """The reasons of :func:`needs_time_domain` known before any solve: Eq. 1's static
-    peak on a sliding string, several tools, the string at rest."""
+    peak on a sliding string, several tools, the string at rest; and the string below the
+    lowest tool near its quarter-wave resonance with the free bit (``bit_resonance``,
+    :func:`bit_resonance_ratio` in :data:`RESONANCE_BAND`: a near-bit tool at a frequency
+    close to c / (4 d), where the harmonic model was measured at the edge of 5 %)."""
     op, mesh = ctx.operation, ctx.mesh
     loaded = np.asarray(ctx.contact_force) > 0
     why = []
@@ -122,7 +172,7 @@ def a_priori_reasons(ctx: AotContext) -> list[str]:
         why.append("several_tools")
     if op.axial_speed == 0 and not op.rotary_speed > 0:
         why.append("at_rest")
-    return why
+    return why + _resonance(ctx)
 
 
 def _zones(ctx: AotContext, tools):
@@ -184,6 +234,7 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
     from ...dynamics.lumping import coefficient_change
     from ...dynamics.periodic import AxialProblem, Bar, Drive, PeriodicOptions, run_periodic
     from ...dynamics.string import MAX_WINDOW_PERIODS
+    from .hybrid_solve import ReducedOptions, run_reduced
     mesh, op = ctx.mesh, ctx.operation
     per = HYBRID_ELEMENTS_PER_WAVELENGTH if s.elements_per_wavelength is None \
         else float(s.elements_per_wavelength)
@@ -203,11 +254,24 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
     u0, v0 = _start(warm, harmonic_warm, tools, np.asarray(grid.md, float))
     tol = HYBRID_TOL if s.tol is None else float(s.tol)
     windows = HYBRID_MAX_WINDOWS if s.max_windows is None else int(s.max_windows)
-    import warnings as _w
-    with _w.catch_warnings():        # non-convergence is said on the result instead
-        _w.simplefilter("ignore", RuntimeWarning)
-        r = run_periodic(problem, PeriodicOptions(tol, 2, windows), u_init=u0, v_init=v0,
-                         name="hybrid")
+    # the reduced driver's projection assumes one periodic state reached from any start:
+    # not so where velocity weakening (Eq. 1 with mu_s > mu_d on a loaded node) feeds the
+    # slow motion, nor at rest, where the stuck string beyond the zone holds whatever
+    # tension the path left (the projection frees it: 42 against 16 kN on the cheap well of
+    # tests/test_hybrid.py). There the dynamics' own driver
+    weakening = bool(np.any((grid.mu_s > grid.mu_d) & (grid.contact_force > 0)))
+    at_rest = op.axial_speed == 0 and not op.rotary_speed > 0
+    if s.driver == "periodic" or weakening or at_rest:
+        import warnings as _w
+        with _w.catch_warnings():    # non-convergence is said on the result instead
+            _w.simplefilter("ignore", RuntimeWarning)
+            r = run_periodic(problem, PeriodicOptions(tol, 2, windows), u_init=u0,
+                             v_init=v0, name="hybrid")
+    else:
+        warm_pass = warm is not None and warm.u is not None
+        r = run_reduced(problem, ReducedOptions(
+            tol, 3, windows, HYBRID_PROJECTION_WARM if warm_pass else HYBRID_PROJECTION_WINDOWS,
+            2 if warm_pass else HYBRID_PROJECTION_START), u_init=u0, v_init=v0)
     ratio = coefficient_change(grid.h, grid.contact_force, r.mean_friction)
     change_e = np.where(grid.contact_force > 0, 0.5 * (ratio[1:] + ratio[:-1]), 0.0)
     change = np.interp(mesh.md_e, grid.md_e, change_e)
@@ -227,6 +291,7 @@ def friction(ctx: AotContext) -> AotFriction:
     if s.start not in ("rest", "harmonic"):
         raise InputError(f"start must be rest or harmonic, got {s.start!r}",
                          "aot_model.start")
+    _check_settings(s)
     warm = ctx.warm_start if isinstance(ctx.warm_start, HybridWarmStart) else None
     tools = [a for a in ctx.tools if a.force > 0]
     why = a_priori_reasons(ctx)
@@ -245,7 +310,7 @@ def friction(ctx: AotContext) -> AotFriction:
             ctx, settings=harmonic.HarmonicSettings(s.harmonics, s.eta, s.gain, s.constants),
             warm_start=None if warm is None else warm.harmonic)
         h = harmonic.friction(h_ctx)
-        why = needs_time_domain(h.diagnostics, ctx.operation)
+        why = needs_time_domain(h.diagnostics, ctx.operation) + _resonance(ctx)
         use = s.time_domain == "always" or (s.time_domain == "auto" and bool(why))
         if not use:
             return dataclasses.replace(h, warm_start=HybridWarmStart(h.warm_start),
@@ -281,6 +346,26 @@ def friction(ctx: AotContext) -> AotFriction:
                        HybridWarmStart(None if h is None else h.warm_start,
                                        np.asarray(grid.md, float), r.u.copy(), r.v.copy(),
                                        tuple(zones0), mu_t))
+
+
+def _check_settings(s: HybridSettings) -> None:
+    """The time-domain settings' ranges (those of the case schema), each error naming its
+    field."""
+    if s.driver not in ("reduced", "periodic"):
+        raise InputError(f"driver must be reduced or periodic, got {s.driver!r}",
+                         "aot_model.driver")
+    for name, lo, hi, kind in (("elements_per_wavelength", 10, 400, float),
+                               ("tol", 0, 1, float), ("max_windows", 3, 100000, int)):
+        value = getattr(s, name)
+        if value is None:
+            continue
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) \
+            and math.isfinite(value) and (kind is float or float(value).is_integer())
+        ok = ok and (lo <= value <= hi if name != "tol" else lo < value < hi)
+        if not ok:
+            bounds = f"in ({lo}, {hi})" if name == "tol" else f"in [{lo}, {hi}]"
+            raise InputError(f"{name} must be {'an integer' if kind is int else 'a number'} "
+                             f"{bounds}, got {value!r}", f"aot_model.{name}")
 
 
 def common_period(freqs) -> float:

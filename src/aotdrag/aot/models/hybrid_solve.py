@@ -1,0 +1,164 @@
+"""The hybrid model's reduced time-domain driver: Eq. 3 window by window, with the slow
+mean motion projected out at the start and a stop on what the T&D reads.
+
+The kernel is the coupled dynamics' own (:meth:`aotdrag.dynamics.periodic.AxialProblem.
+advance`, explicit central differences with the exact Eq. 1 stick/slip projection); only
+the driving of the windows differs from :func:`aotdrag.dynamics.periodic.run_periodic`.
+
+Why: on a long sliding string the periodic regime is reached slowly. The envelope
+settles in some hundred windows, but the window-mean displacement u_bar creeps for
+several hundred more (multi-04 of the second round: the envelope's change below 1e-3 after
+130 windows, the mean's after 565, the total mean friction 9 % short at 130): where the
+string vibrates the dither turns Coulomb friction into a viscous drag on the slow motion,
+so u_bar relaxes by diffusion over kilometres, and where it only slides the slow motion is
+undamped.
+
+What, per window of length T (the tools' common period):
+
+* **Projection of the mean motion** (the first ``projection_windows`` windows after the
+  first): in the periodic regime the window mean of Eq. 3 is K u_bar = F (the window
+  mean of the excitation is zero over whole periods and the momentum returns), F the
+  window-mean relative friction force per node (Eq. 2). The state is moved onto it:
+  u += K^-1 F - u_bar, and the window-mean velocity (u(T) - u(0)) / T, the creep, is
+  taken out of v. Both corrections vanish on a periodic solution, so the solution sought
+  is unchanged; they remove the slow mode's energy in one step instead of its decay.
+* **Stop on the mean friction** (what feeds the T&D, through the coefficient change per
+  element): after the projection, when the envelope changes by at most ``tol`` of its
+  largest value from one window to the next and the total window-mean friction by at most
+  ``tol`` of itself over ``drift_windows`` windows; the mean displacement itself need not
+  settle (it does not enter the T&D).
+
+The last window run is the statistics window (no extra one: every window accumulates the
+full statistics, which the friction test needs anyway).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import cho_solve_banded, cholesky_banded
+
+from ...dynamics.periodic import PeriodicResponse
+
+__all__ = ["ReducedOptions", "run_reduced", "static_mean"]
+
+
+@dataclass(frozen=True)
+class ReducedOptions:
+    """tol : the envelope's change per window (relative to its largest value) and the
+    total mean friction's drift over ``drift_windows`` windows (relative to itself) below
+    which the run stops. min_windows, max_windows : bounds on the windows run (the last
+    one is the statistics window). projection_windows : windows whose end state is
+    projected onto the mean balance K u_bar = F (0: none, the plain dynamics), from
+    window ``projection_start`` on (1 the first). drift_windows : the span of the
+    friction test."""
+
+    tol: float = 1e-3
+    min_windows: int = 3
+    max_windows: int = 2000
+    projection_windows: int = 25
+    projection_start: int = 6
+    drift_windows: int = 10
+
+
+def _stiffness(problem):
+    """Cholesky factor (banded, upper) of the stiffness matrix K (N/m) restricted to the
+    problem's free nodes, and their indices; None where no node is fixed (K singular)."""
+    free = np.flatnonzero(np.asarray(problem.free) > 0)
+    nn = problem.n + 1
+    if free.size == nn or free.size == 0:
+        return None
+    ke = np.asarray(problem.ke, float)
+    diag = np.zeros(nn)
+    diag[:-1] += ke
+    diag[1:] += ke
+    off = np.where(np.diff(free) == 1, -ke[free[:-1]], 0.0)   # neighbours both free
+    ab = np.zeros((2, free.size))
+    ab[1] = diag[free]
+    ab[0, 1:] = off
+    return cholesky_banded(ab), free
+
+
+def static_mean(problem, force, factor=None) -> np.ndarray:
+    """The displacement u (m, per node, 0 at fixed nodes) of K u = ``force`` (N per node)
+    on the problem's bar: the window-mean balance of Eq. 3 in the periodic regime
+    (module docstring). ``factor``: :func:`_stiffness` of the problem, if at hand."""
+    factor = _stiffness(problem) if factor is None else factor
+    out = np.zeros(problem.n + 1)
+    if factor is None:
+        return out
+    cb, free = factor
+    out[free] = cho_solve_banded((cb, False), np.asarray(force, float)[free])
+    return out
+
+
+def _statistics(nn):
+    return (np.full(nn, np.inf), np.full(nn, -np.inf), np.zeros(nn), np.full(nn, np.inf),
+            np.full(nn, -np.inf), np.zeros(nn), np.zeros(nn))
+
+
+def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=None,
+                v_init=None) -> PeriodicResponse:
+    """Run ``problem`` (:class:`~aotdrag.dynamics.periodic.AxialProblem`) window by window
+    with the mean-motion projection and the friction stop of the module docstring.
+
+    u_init, v_init : initial displacement (m) and half-step velocity (m/s) per node
+    (default zeros, the static state). Returns the statistics of the last window run
+    (:class:`~aotdrag.dynamics.periodic.PeriodicResponse`; ``converged`` False when
+    ``max_windows`` were run without meeting the test, ``change`` the larger of the two
+    relative changes of the last window)."""
+    nn = problem.n + 1
+    free = np.asarray(problem.free, float)
+    u = np.zeros(nn) if u_init is None else np.array(u_init, dtype=float) * free
+    v = np.zeros(nn) if v_init is None else np.array(v_init, dtype=float) * free
+    state = (u, v)
+    M, T, dt = problem.steps, problem.window, problem.dt
+    m = problem.nodes.m
+    factor = _stiffness(problem) if options.projection_windows > 0 else None
+    env_prev = None
+    last_projection = 0 if factor is None else \
+        options.projection_start + options.projection_windows - 1
+    totals = []
+    change = float("nan")
+    converged = False
+    p = 0
+    while p < max(options.max_windows, 1):
+        st = _statistics(nn)
+        u_start = u.copy()
+        work = problem.advance(True, state, p * T, M, st)
+        p += 1
+        env = 0.5 * (st[1] - st[0])
+        force = st[5] * m / (dt * M)                    # window-mean relative friction, N
+        totals.append(float(np.sum(force)))
+        projecting = factor is not None and options.projection_start <= p \
+            < options.projection_start + options.projection_windows and p < options.max_windows
+        if env_prev is not None:
+            scale = max(float(np.max(env)), 1e-300)
+            change = float(np.max(np.abs(env - env_prev))) / scale
+            k = options.drift_windows
+            if len(totals) > k:
+                drift = abs(totals[-1] - totals[-1 - k]) / max(abs(totals[-1]), 1e-300)
+                change = max(change, drift)
+            else:
+                change = max(change, 2 * options.tol)
+            if p >= max(options.min_windows, last_projection + 2) and change <= options.tol:
+                converged = True
+                break
+        if projecting:
+            creep = (u - u_start) / T        # the window-mean velocity
+            # the mean of u^n, the displacements the forces were computed from
+            mean_u = st[2] / M - (u - u_start) / M
+            u += (static_mean(problem, force, factor) - mean_u) * free
+            v -= creep * free
+        env_prev = env
+    # rebuild the statistics of the last window run (kept in st)
+    umin, umax, usum, vmin, vmax, fsum, wsum = st
+    trib = problem.nodes.trib
+    mean_u = usum / M
+    return PeriodicResponse(
+        envelope=0.5 * (umax - umin), velocity_amplitude=0.5 * (vmax - vmin),
+        mean_displacement=mean_u, mean_friction=fsum * m / (dt * M) / trib,
+        mean_tension_change=problem.ke * np.diff(mean_u), excitation_work=float(work),
+        friction_work=float(np.sum(wsum * m / 2.0)), periods=p, converged=converged,
+        change=change, n_steps=p * M, u=u, v=v)
