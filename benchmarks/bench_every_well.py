@@ -165,12 +165,26 @@ def _models(cache, cache_path, name, text, models):
             print(f"{name}: {m} {out['time_s']:.1f} s", flush=True)
 
 
+def _warm_up(cache, items, models):
+    """One untimed time-domain run of each extra model on the cached well with the
+    cheapest dynamics, so that no well's time holds the compiled kernels' loading."""
+    done = [(cache[n]["time_dynamic_s"], t) for n, t, _ in items
+            if "time_dynamic_s" in cache.get(n, {})]
+    if not done or not models:
+        return
+    case = aotdrag.load_case(min(done)[1], base_dir=CASE.parent)
+    for m in models:
+        kind, opts = EXTRA_MODELS[m]
+        measure_model(case, kind, {**opts, "time_domain": "always"})
+
+
 def run(items, cache_path: Path, limit=None, skip=(), enrich_only=False,
         models=()) -> dict:
     """Measure what the cache lacks (``skip``: name prefixes left out; ``enrich_only``:
     no new dynamics, only the cheaper columns of cached rows: the friction budget and the
     ``models`` of :data:`EXTRA_MODELS`)."""
     cache = json.loads(cache_path.read_text()) if cache_path.exists() else {}
+    _warm_up(cache, items, models)
     new = 0
     for name, text, tags in items:
         if any(name.startswith(p) for p in skip):

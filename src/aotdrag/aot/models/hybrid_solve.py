@@ -25,7 +25,7 @@ What, per window of length T (the tools' common period):
 * **Stop on the mean friction** (what feeds the T&D, through the coefficient change per
   element): after the projection, when the envelope changes by at most ``tol`` of its
   largest value from one window to the next and the total window-mean friction by at most
-  ``tol`` of itself over ``drift_windows`` windows; the mean displacement itself need not
+  ``drift_fraction`` times ``tol`` of itself over ``drift_windows`` windows; the mean displacement itself need not
   settle (it does not enter the T&D).
 
 The last window run is the statistics window (no extra one: every window accumulates the
@@ -52,7 +52,8 @@ class ReducedOptions:
     one is the statistics window). projection_windows : windows whose end state is
     projected onto the mean balance K u_bar = F (0: none, the plain dynamics), from
     window ``projection_start`` on (1 the first). drift_windows : the span of the
-    friction test."""
+    friction test, whose drift must be at most ``drift_fraction`` of ``tol`` (below the
+    coupling's tolerance on the gain, so that the passes settle)."""
 
     tol: float = 1e-3
     min_windows: int = 3
@@ -60,6 +61,7 @@ class ReducedOptions:
     projection_windows: int = 25
     projection_start: int = 6
     drift_windows: int = 10
+    drift_fraction: float = 0.2
 
 
 def _stiffness(problem):
@@ -139,7 +141,7 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
             k = options.drift_windows
             if len(totals) > k:
                 drift = abs(totals[-1] - totals[-1 - k]) / max(abs(totals[-1]), 1e-300)
-                change = max(change, drift)
+                change = max(change, drift / options.drift_fraction)
             else:
                 change = max(change, 2 * options.tol)
             if p >= max(options.min_windows, last_projection + 2) and change <= options.tol:
