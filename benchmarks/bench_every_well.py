@@ -16,7 +16,8 @@ result carries ``aot_model_limit`` or ``not_converged`` (and the dynamics' own
 convergence). Rows are cached per well in ``--cache`` (JSON, default
 ``benchmarks/.cache/every-well.json``; keyed by the case text and written atomically after
 each well), so an interrupted run resumes where it stopped; ``--limit N`` stops after N
-new wells. The tables per category (a well counts in every category it carries) are
+new wells. With ``--models`` the extra models are timed after one untimed
+time-domain run (the compiled kernels loaded). The tables per category (a well counts in every category it carries) are
 printed at the end. One process, nothing in parallel.
 """
 
