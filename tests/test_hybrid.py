@@ -199,8 +199,8 @@ def test_the_reduced_driver_reaches_the_dynamics_drivers_periodic_answer(two_too
     coupled gain, and from rest or from the harmonic solution at t = 0 (measured 0.02 %
     apart on the resonant well), in fewer windows."""
     case, _ = two_tools
-    g, r = _gain(case)
-    g_p, r_p = _gain(case, driver="periodic")
+    g, _ = _gain(case)
+    g_p, _ = _gain(case, driver="periodic")
     g_s, _ = _gain(case, start="harmonic")
     assert abs(g / g_p - 1) < 0.005
     assert abs(g_s / g - 1) < 0.005

@@ -50,9 +50,22 @@ from . import harmonic
 from .parameters import limit_warning, parameter
 from .protocol import AotContext, AotFriction, AotModel
 
-__all__ = ["CASE_OPTIONS", "HYBRID_ELEMENTS_PER_WAVELENGTH", "HYBRID_TOL", "MODEL", "HybridSettings",
-           "HybridWarmStart", "RESONANCE_BAND", "a_priori_reasons", "bit_resonance_ratio", "common_period", "friction", "hybrid_straight",
-           "needs_time_domain", "time_domain_grid"]
+__all__ = [
+    "CASE_OPTIONS",
+    "HYBRID_ELEMENTS_PER_WAVELENGTH",
+    "HYBRID_TOL",
+    "MODEL",
+    "RESONANCE_BAND",
+    "HybridSettings",
+    "HybridWarmStart",
+    "a_priori_reasons",
+    "bit_resonance_ratio",
+    "common_period",
+    "friction",
+    "hybrid_straight",
+    "needs_time_domain",
+    "time_domain_grid",
+]
 
 #: The keys of a case's ``aot_model:`` mapping (``aotdrag.case``) that set
 #: :class:`HybridSettings` (docs/case-file.md).
