@@ -23,6 +23,9 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 
 from . import guards
 from .aot import MODELS as AOT_MODELS
+from .aot.models.hybrid import CASE_OPTIONS as HYBRID_OPTIONS
+from .case_limits import LimitsIn
+from .case_limits import limits_of as _limits
 from .case_mud import DampingIn, FluidIn, damping_of, rheology_of
 from .case_trajectory import Q, TrajectoryIn, survey_of, tortuosity_of
 from .case_trajectory import Strict as _Strict
@@ -156,6 +159,11 @@ class AotModelIn(_Strict):
     constants: str | dict | None = None   # Eq. 11 alpha, beta, a, b: file or mapping
     harmonics: Annotated[int, Field(ge=1, le=15)] | None = None   # harmonic: H (default model's)
     eta: Annotated[float, Field(gt=0, le=0.5)] | None = None   # harmonic: sign regularisation
+    time_domain: Literal["auto", "always", "never"] | None = None   # hybrid: HYBRID_OPTIONS
+    start: Literal["rest", "harmonic"] | None = None
+    elements_per_wavelength: Annotated[float, Field(ge=10, le=400)] | None = None
+    tol: Annotated[float, Field(gt=0, lt=1)] | None = None
+    max_windows: Annotated[int, Field(ge=3, le=100000)] | None = None
 
 
 class BroomstickIn(_Strict):
@@ -163,73 +171,6 @@ class BroomstickIn(_Strict):
     stop: Q | None = None
     step: Q = 30.0
     friction_factors: list[Num] | None = None
-
-
-class LimitsIn(_Strict):
-    """``limits:`` what the string and the rig can take; every key optional. A quantity, or
-    per component ``{<component name>: quantity, default: quantity}``."""
-
-    makeup_torque: Q | dict[str, Q] | None = None
-    yield_strength: Q | dict[str, Q] | None = None
-    grade: str | dict[str, str] | None = None        # API 5DP: E-75 X-95 G-105 S-135 ...
-    design_factor: float = 1.0
-    overpull_margin: Q = 0.0
-    rig_capacity: Q | None = None
-    min_hookload: Q = 0.0
-    criterion: Literal["helical", "sinusoidal", "lockup", "hookload"] = "helical"
-
-
-def _limits(raw: LimitsIn | None, q, names, source, doc):
-    """The case's ``limits:`` block in SI (:class:`~aotdrag.tnd.checks.Limits`), None if
-    absent. ``q(value, kind, *path)`` converts one quantity; ``names``: component names."""
-    if raw is None:
-        return None
-    from .tnd import checks
-
-    def per_component(value, kind, key, convert=None):
-        if value is None:
-            return None, ()
-        convert = convert or (lambda v, *path: q(v, kind, *path))
-        if not isinstance(value, dict):
-            return convert(value, "limits", key), ()
-        pairs = []
-        for name, v in value.items():
-            if name != "default" and name not in names:
-                raise InputError(f"no string component named {name!r} (components: "
-                                 f"{', '.join(names)})", f"limits.{key}.{name}", source,
-                                 _line_of(doc, ("limits", key, name)))
-            pairs.append((name, convert(v, "limits", key, name)))
-        d = dict(pairs)
-        return d.pop("default", None), tuple(d.items())
-
-    def grade(value, *path):
-        g = str(value).strip().upper().replace(" ", "-")
-        if g not in checks.GRADES:
-            raise InputError(f"unknown grade {value!r}; use one of {', '.join(checks.GRADES)}",
-                             _dotted(path), source, _line_of(doc, path))
-        return checks.GRADES[g]
-
-    mu, mu_by = per_component(raw.makeup_torque, "torque", "makeup_torque")
-    if raw.yield_strength is not None and raw.grade is not None:
-        raise InputError("give yield_strength or grade, not both", "limits.grade", source,
-                         _line_of(doc, ("limits", "grade")))
-    if raw.grade is not None:
-        y, y_by = per_component(raw.grade, None, "grade", grade)
-    else:
-        y, y_by = per_component(raw.yield_strength, "modulus", "yield_strength")
-    try:
-        return checks.Limits(
-            makeup_torque=mu, makeup_torque_by_component=mu_by, yield_strength=y,
-            yield_by_component=y_by, design_factor=float(raw.design_factor),
-            overpull_margin=q(raw.overpull_margin, "force", "limits", "overpull_margin"),
-            rig_capacity=None if raw.rig_capacity is None else q(
-                raw.rig_capacity, "force", "limits", "rig_capacity"),
-            min_hookload=q(raw.min_hookload, "force", "limits", "min_hookload"),
-            criterion=raw.criterion)
-    except InputError as exc:
-        key = (exc.field or "limits").split(".")[1:2]
-        raise InputError(exc.message, exc.field, source,
-                         _line_of(doc, ("limits", *key))) from None
 
 
 class RigIn(_Strict):
@@ -306,9 +247,11 @@ class Case:
         the defaults of the ``harmonic`` model where the case sets none)."""
         o, kind = self.aot_options or {}, self.aot_model
         keys = {"harmonic": ("harmonics", "eta"), "uniform": ("factor",),
+                "hybrid": ("harmonics", "eta"),
                 "averaged": ("profile", "cut"), "wicks": ("profile", "cut")}.get(kind, ())
         default = {"harmonics": harmonics, "eta": eta}
         out = {"kind": kind, **{k: default.get(k) if o.get(k) is None else o[k] for k in keys}}
+        out |= {k: o[k] for k in HYBRID_OPTIONS if kind == "hybrid" and o.get(k) is not None}
         if kind in ("averaged", "wicks"):
             out["constants"] = "shipped" if o.get("constants") is None else "case"
         return out
@@ -584,9 +527,9 @@ def _build(raw: CaseIn, doc, where: _Where, base_dir) -> Case:
                 element_length=element_length, aot_model=am.kind,
                 aot_options={"factor": am.factor, "profile": am.profile, "cut": am.cut,
                              "constants": _constants(am.constants, base_dir, where),
-                             **{k: v for k, v in (("harmonics", am.harmonics),
-                                                  ("eta", am.eta), ("damping", damping))
-                                if v is not None}},
+                             **{k: getattr(am, k) for k in ("harmonics", "eta", *HYBRID_OPTIONS)
+                                if getattr(am, k) is not None},
+                             **({} if damping is None else {"damping": damping})},
                 broomstick=broom, rig=None if raw.rig is None else Rig(**raw.rig.model_dump()),
                 mud=mud, source=source, warnings=tuple(warnings),
                 tortuosity=tortuosity_of(raw.trajectory, q),
