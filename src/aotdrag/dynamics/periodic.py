@@ -400,7 +400,9 @@ def expected_windows(changes, tol, min_periods, max_periods) -> int | None:
     return int(total) + 1
 
 
-def _statistics(nn):
+def window_statistics(nn):
+    """Fresh ``stats`` of :func:`aotdrag.dynamics.axial.advance_period` for ``nn`` nodes
+    (the kernel's layout: umin, umax, usum, vmin, vmax, fsum, wsum, vsum)."""
     return (np.full(nn, np.inf), np.full(nn, -np.inf), np.zeros(nn), np.full(nn, np.inf),
             np.full(nn, -np.inf), np.zeros(nn), np.zeros(nn), np.zeros(nn))
 
@@ -445,7 +447,7 @@ def run_periodic(problem: AxialProblem, options: PeriodicOptions = PeriodicOptio
     fric_floor = options.rotating_floor * float(np.sum(problem.nodes.bd * problem.nodes.m)) \
         / problem.dt
     while p < n_periods:
-        st = _statistics(nn)
+        st = window_statistics(nn)
         problem.advance(rotating, state, p * T, M, st)
         p += 1
         env = 0.5 * (st[1] - st[0])
@@ -488,7 +490,7 @@ def run_periodic(problem: AxialProblem, options: PeriodicOptions = PeriodicOptio
                       stacklevel=3)
 
     # statistics window (optionally in chunks for snapshots)
-    st = _statistics(nn)
+    st = window_statistics(nn)
     t0 = p * T
     work = 0.0
     snaps = snap_t = None

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import cho_solve_banded, cholesky_banded
 
-from ...dynamics.periodic import PeriodicResponse
+from ...dynamics.periodic import PeriodicResponse, window_statistics
 
 __all__ = ["ReducedOptions", "run_reduced", "static_mean"]
 
@@ -66,13 +66,16 @@ class ReducedOptions:
 
 def _stiffness(problem):
     """Cholesky factor (banded, upper) of the stiffness matrix K (N/m) restricted to the
-    problem's free nodes, and their indices; None where no node is fixed (K singular)."""
+    problem's free nodes (a hook's spring at the top node included), and their indices;
+    None where nothing holds the bar (K singular)."""
     free = np.flatnonzero(np.asarray(problem.free) > 0)
     nn = problem.n + 1
-    if free.size == nn or free.size == 0:
+    k_top = float(getattr(problem, "k_top", 0.0) or 0.0)
+    if (free.size == nn and k_top <= 0) or free.size == 0:
         return None
     ke = np.asarray(problem.ke, float)
     diag = np.zeros(nn)
+    diag[0] += k_top
     diag[:-1] += ke
     diag[1:] += ke
     off = np.where(np.diff(free) == 1, -ke[free[:-1]], 0.0)   # neighbours both free
@@ -95,9 +98,6 @@ def static_mean(problem, force, factor=None) -> np.ndarray:
     return out
 
 
-def _statistics(nn):
-    return (np.full(nn, np.inf), np.full(nn, -np.inf), np.zeros(nn), np.full(nn, np.inf),
-            np.full(nn, -np.inf), np.zeros(nn), np.zeros(nn))
 
 
 def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=None,
@@ -126,7 +126,7 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
     converged = False
     p = 0
     while p < max(options.max_windows, 1):
-        st = _statistics(nn)
+        st = window_statistics(nn)
         u_start = u.copy()
         work = problem.advance(True, state, p * T, M, st)
         p += 1
@@ -155,12 +155,12 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
             v -= creep * free
         env_prev = env
     # rebuild the statistics of the last window run (kept in st)
-    umin, umax, usum, vmin, vmax, fsum, wsum = st
+    umin, umax, usum, vmin, vmax, fsum, wsum, vsum = st
     trib = problem.nodes.trib
     mean_u = usum / M
     return PeriodicResponse(
         envelope=0.5 * (umax - umin), velocity_amplitude=0.5 * (vmax - vmin),
         mean_displacement=mean_u, mean_friction=fsum * m / (dt * M) / trib,
         mean_tension_change=problem.ke * np.diff(mean_u), excitation_work=float(work),
-        friction_work=float(np.sum(wsum * m / 2.0)), periods=p, converged=converged,
-        change=change, n_steps=p * M, u=u, v=v)
+        friction_work=float(np.sum(wsum * m / 2.0)), viscous_work=-float(np.sum(vsum * m)),
+        periods=p, converged=converged, change=change, n_steps=p * M, u=u, v=v)
