@@ -27,7 +27,7 @@ from .harmonic_base import (
     _System,
     _with_continuation,
 )
-from .harmonic_kernels import aft_blocks, aft_eval, dft_tables
+from .harmonic_kernels import aft_blocks, aft_eval, dft_tables, norm2
 
 __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regularisation",
            "samples", "time_history"]
@@ -214,7 +214,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
             and np.array_equal(last["x"], x)):
         evaluate(x, 1.0, False)
     r = last["r"]
-    nr = float(np.linalg.norm(r))
+    nr = norm2(r)
     return _Solve(unpack(x), info["it"], bool(np.isfinite(r).all()) and nr <= r_tol, nr,
                   steps, mean=last["mean"].copy())
 

@@ -9,7 +9,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .harmonic_kernels import block_thomas, block_thomas_blocks, blocks_band, gbsv
+from .harmonic_kernels import block_thomas, block_thomas_blocks, blocks_band, gbsv, norm2
 
 #: Relative sharpness of the regularised sign in the AFT evaluation (eps = ETA * A_i).
 ETA = 0.1
@@ -167,7 +167,7 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
     """
     x = x0.copy()
     r, J = evaluate(x, True)
-    nr = float(np.linalg.norm(r))
+    nr = norm2(r)
     full = True
     first = 1.0
     for it in range(1, max_iter + 1):
@@ -182,7 +182,7 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
             xt = x + step * dx
             # the Jacobian with the trial only where a full step is likely to be taken
             rt, Jt = evaluate(xt, full and step == first)
-            nt = float(np.linalg.norm(rt))
+            nt = norm2(rt)
             if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
                 break
             step *= 0.5

@@ -13,20 +13,24 @@ derivative in the regularisation width eps (the exact Jacobian of eps = eta A(U)
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numba import njit
 
 from .harmonic_linalg import aft_blocks, block_thomas, block_thomas_blocks, blocks_band, gbsv
 
 __all__ = ["aft_band", "aft_blocks", "aft_eval", "block_thomas", "block_thomas_blocks",
-           "blocks_band", "df_eval", "dft_tables", "gbsv"]
+           "blocks_band", "df_eval", "dft_tables", "gbsv", "norm2"]
 
 
+@lru_cache(maxsize=32)
 def dft_tables(nt: int, kmax: int):
     """cos(k theta_j), sin(k theta_j) for k = 0..kmax on the grids theta_j = 2 pi j / n of
     n = nt, nt/2, ... down to 16 samples: (levels, kmax+1, nt) each, level l holding the
     n = nt / 2^l grid in its first n columns (a row per harmonic, contiguous, so that the
-    compiled loops vectorise)."""
+    compiled loops vectorise). Cached (every pass of every solve uses the same few), so
+    read-only."""
     levels = max(1, int(np.log2(nt // 16)) + 1) if nt >= 16 else 1
     ct = np.zeros((levels, kmax + 1, nt))
     st = np.zeros((levels, kmax + 1, nt))
@@ -35,6 +39,8 @@ def dft_tables(nt: int, kmax: int):
         arg = np.outer(np.arange(kmax + 1), 2.0 * np.pi * np.arange(n) / n)
         ct[lev, :, :n] = np.cos(arg)
         st[lev, :, :n] = np.sin(arg)
+    ct.flags.writeable = False
+    st.flags.writeable = False
     return ct, st
 
 
@@ -111,6 +117,11 @@ def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, strib
     for i in range(nn):
         if free[i] == 0.0:
             continue                   # held node: no relative friction
+        if p_d[i] == 0.0 and p_s[i] == 0.0:
+            # no contact force (a vertical): the friction is the constant reference, so
+            # only its mean is nonzero (what the samples give, without the rounding)
+            F[i, 0] = p_ref[i]
+            continue
         # samples: a node whose slip cannot reverse has a law analytic in a strip of
         # complex time; a subset of the grid then gives the harmonics to rounding
         n_s = _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs,
@@ -377,6 +388,13 @@ def _norm(r):
     for v in r:
         s += v * v
     return np.sqrt(s)
+
+
+def norm2(r) -> float:
+    """Euclidean norm of the 1-d float array ``r`` in one compiled loop: not BLAS, whose
+    threaded dot on a residual of some 10^4 entries spun up its threads on every call
+    (15 ms a call on two loaded cores, 2,952 nodes, against microseconds here)."""
+    return float(_norm(np.ascontiguousarray(r, dtype=float)))
 
 
 @njit(cache=True, error_model="numpy")
