@@ -77,7 +77,7 @@ def test_reduced_grids_are_used_and_exact():
     bar = _bar(n=200, rop=0.005)
     H, eta, omega = 3, 0.05, 90.0
     U = _amplitudes(bar, H, 1e-4) * 0.05 ** np.arange(H)      # a nearly harmonic far field
-    nt = ha.samples(H, eta)
+    nt = 256                   # a full grid of 256 (the sample rule's at eta = 0.025)
     zabs = np.empty(H)
     ns = [hk._coarse_samples(np.ascontiguousarray(U.real), np.ascontiguousarray(U.imag), i,
                              omega, bar.rop, nt, 16, zabs, 0.0) for i in range(bar.n_nodes)]
@@ -97,7 +97,7 @@ def test_reduced_grids_with_rotation_at_rest_are_used_and_exact():
     bar = _bar(n=200, v_rot=0.4)
     H, eta, omega = 3, 0.05, 90.0
     U = _amplitudes(bar, H, 2e-3)
-    nt = ha.samples(H, eta)
+    nt = 256                   # a full grid of 256 (the sample rule's at eta = 0.025)
     eps = ha.regularisation(bar, U, omega, eta)
     zabs = np.empty(H)
     ns = np.array([hk._coarse_samples(np.ascontiguousarray(U.real),

@@ -99,6 +99,9 @@ KINK = 0.3
 LEVEL_TOL = 1e-3
 #: First-harmonic gain of Coulomb friction for a harmonic slip (harmonic balance).
 DF_GAIN = 4.0 / math.pi
+#: Samples per period on which the peaks of the synthesised u(t), u'(t) are read (the
+#: envelope and the velocity amplitude; their error is ~(pi H / N)^2 / 2).
+ENVELOPE_SAMPLES = 256
 
 
 @dataclass(frozen=True)
@@ -386,7 +389,8 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
             sol = harmonic_balance(bar, k, F, w, harmonics=H, eta=eta, U0=start,
                                    **({} if step_tol is None else {"tol": step_tol}))
         iters += sol.iterations
-        nt = samples(H, eta)
+        # peaks on at least ENVELOPE_SAMPLES, finer than the AFT needs for the harmonics
+        nt = max(samples(H, eta), ENVELOPE_SAMPLES)
         if H == 1:                      # one harmonic: amplitudes in closed form
             env = np.abs(sol.U[:, 0])
             vel = w * env

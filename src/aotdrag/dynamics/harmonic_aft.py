@@ -44,8 +44,17 @@ __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regulari
 EXACT_JACOBIAN = False
 
 
+#: AFT samples per period times eta: one sample per regularisation width (the sign's
+#: transition spans about eta of the phase). Two per width (4 pi) moved no gain of the 57
+#: family wells by more than 0.06 % at twice the cost (benchmarks/README.md, "One
+#: solve"); half a sample per width 0.35 % on the 23 slide wells.
+SAMPLES_TIMES_ETA = 2.0 * math.pi
+
+
 def samples(H: int, eta: float) -> int:
-    need = max(8 * H + 8, math.ceil(4 * math.pi / eta))
+    """AFT samples per period N_t for H harmonics at regularisation ``eta``: a power of
+    two, at least 8 H + 8 and :data:`SAMPLES_TIMES_ETA` / eta."""
+    need = max(8 * H + 8, math.ceil(SAMPLES_TIMES_ETA / eta))
     return 1 << math.ceil(math.log2(need))
 
 

@@ -9,7 +9,8 @@ from functools import cached_property
 
 import numpy as np
 
-from .harmonic_kernels import block_thomas, block_thomas_blocks, blocks_band, gbsv, norm2
+from .harmonic_kernels import block_thomas, blocks_band, gbsv, norm2
+from .harmonic_linalg import block_residual_ok, block_thomas_apply, block_thomas_factor
 
 #: Relative sharpness of the regularised sign in the AFT evaluation (eps = ETA * A_i).
 ETA = 0.1
@@ -21,6 +22,10 @@ ADAPTIVE_STEP = True
 #: After a line search that backtracked, start the next one at the step it took (not at
 #: twice that step, just refused), with the Jacobian at that trial.
 BACKTRACK_MEMORY = True
+#: Chord steps: after a full Newton step that cut ||r|| to at most this fraction, the next
+#: step reuses the factorised Newton matrix (its trials need the residual only, the AFT
+#: without the slope harmonics); a step that contracts less rebuilds it. 0: plain Newton.
+CHORD_CONTRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -121,9 +126,16 @@ class _System:
         B = self.B
         rhs = np.ascontiguousarray(rhs, dtype=float)
         if self.tridiagonal is not None:
-            x, ok = block_thomas_blocks(*self.tridiagonal, rhs)
-            if ok:
-                return x
+            # block LU once (kept for the chord steps of _newton), then O(n B^2) a solve
+            if not hasattr(self, "_factors"):
+                D, c = self.tridiagonal
+                sinv, ok = block_thomas_factor(D, c)
+                self._factors = sinv if ok else None
+            if self._factors is not None:
+                x = block_thomas_apply(self._factors, self.tridiagonal[1], rhs)
+                if block_residual_ok(*self.tridiagonal, x, rhs):
+                    return x
+            self._work = None           # gbsv factorises in place: a fresh band each time
         elif self.blocks:
             x, ok = block_thomas(self.work, B, rhs)
             if ok:
@@ -170,6 +182,7 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
     nr = norm2(r)
     full = True
     first = 1.0
+    chord = False
     for it in range(1, max_iter + 1):
         try:
             dx = J.solve(-r)
@@ -181,11 +194,14 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
         while True:
             xt = x + step * dx
             # the Jacobian with the trial only where a full step is likely to be taken
-            rt, Jt = evaluate(xt, full and step == first)
+            # (and not while chord steps reuse the one factorised)
+            rt, Jt = evaluate(xt, full and step == first and not chord)
             nt = norm2(rt)
             if nt < (1.0 - 1e-4 * step) * nr or step < 1.0 / 64:
                 break
             step *= 0.5
+        # a full step that contracted well: the next one keeps this Newton matrix
+        chord = step == 1.0 and nt <= CHORD_CONTRACTION * nr
         x, r, nr = xt, rt, nt
         taken_first = step == first     # the first trial taken: likely again next time
         full = taken_first
@@ -198,7 +214,10 @@ def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):
             full = full or BACKTRACK_MEMORY
         if np.max(np.abs(dx)) <= tol * scale and nr <= r_tol:
             return x, it, True, nr
-        J = Jt if Jt is not None else evaluate(x, True)[1]
+        if Jt is not None:
+            J = Jt
+        elif not chord:
+            J = evaluate(x, True)[1]
     return x, max_iter, False, nr
 
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["aft_blocks", "block_thomas", "block_thomas_blocks", "blocks_band", "gbsv"]
+__all__ = ["aft_blocks", "block_residual_ok", "block_thomas", "block_thomas_apply",
+           "block_thomas_blocks", "block_thomas_factor", "blocks_band", "gbsv"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -83,34 +84,47 @@ def blocks_band(D, c):
 
 
 @njit(cache=True, error_model="numpy")
-def block_thomas_blocks(D, c, rhs):
-    """:func:`block_thomas` on the blocks of :func:`aft_blocks`: block LU over the nodes
-    (partial pivoting inside each block's inverse, none between blocks), O(n B^3).
-    Returns (x, ok); ok is False when a Schur complement is singular or the residual
-    exceeds 1e-9 of the right-hand side (then solve with :func:`gbsv` on
-    :func:`blocks_band`)."""
+def block_thomas_factor(D, c):
+    """Block LU over the nodes of the matrix of :func:`aft_blocks` (partial pivoting
+    inside each block's inverse, none between blocks), O(n B^3): the inverses of the
+    Schur complements S_i = D_i - c_(i-1)^2 S_(i-1)^-1 (nn, B, B), and False when one is
+    singular. :func:`block_thomas_apply` solves with them, once or for several right-hand
+    sides (a chord Newton reuses one factorisation)."""
     nn, B = D.shape[0], D.shape[1]
-    N = nn * B
     Sinv = np.empty((nn, B, B))
-    y = np.empty((nn, B))
     M = np.empty((B, B))
     for i in range(nn):
-        base = i * B
         for p in range(B):
             for q in range(B):
                 M[p, q] = D[i, p, q]
+        if i > 0:
+            c2 = c[i - 1] * c[i - 1]
+            for p in range(B):
+                for q in range(B):
+                    M[p, q] -= c2 * Sinv[i - 1, p, q]
+        if not _invert(M, Sinv[i]):
+            return Sinv, False
+    return Sinv, True
+
+
+@njit(cache=True, error_model="numpy")
+def block_thomas_apply(Sinv, c, rhs):
+    """Forward and back substitution with the factors of :func:`block_thomas_factor`,
+    O(n B^2)."""
+    nn, B = Sinv.shape[0], Sinv.shape[1]
+    N = nn * B
+    y = np.empty((nn, B))
+    for i in range(nn):
+        base = i * B
+        for p in range(B):
             y[i, p] = rhs[base + p]
         if i > 0:
             cc = c[i - 1]
-            c2 = cc * cc
             for p in range(B):
                 acc = 0.0
                 for q in range(B):
-                    M[p, q] -= c2 * Sinv[i - 1, p, q]
                     acc += Sinv[i - 1, p, q] * y[i - 1, q]
                 y[i, p] -= cc * acc
-        if not _invert(M, Sinv[i]):
-            return rhs.copy(), False
     x = np.empty(N)
     t = np.empty(B)
     for i in range(nn - 1, -1, -1):
@@ -126,9 +140,17 @@ def block_thomas_blocks(D, c, rhs):
             for q in range(B):
                 acc += Sinv[i, p, q] * t[q]
             x[base + p] = acc
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def block_residual_ok(D, c, x, rhs):
+    """The solve of the block-tridiagonal system (D, c) is accurate: max |A x - rhs| <=
+    1e-9 max |rhs| (a near-singular Schur complement shows here)."""
+    nn, B = D.shape[0], D.shape[1]
     res = 0.0
     big = 0.0
-    for j in range(N):
+    for j in range(nn * B):
         big = max(big, abs(rhs[j]))
     for i in range(nn):
         base = i * B
@@ -141,7 +163,21 @@ def block_thomas_blocks(D, c, rhs):
             if i < nn - 1:
                 v += c[i] * x[base + B + p]
             res = max(res, abs(v))
-    return x, bool(np.isfinite(res) and res <= 1e-9 * big)
+    return bool(np.isfinite(res) and res <= 1e-9 * big)
+
+
+@njit(cache=True, error_model="numpy")
+def block_thomas_blocks(D, c, rhs):
+    """:func:`block_thomas` on the blocks of :func:`aft_blocks`: block LU over the nodes
+    (:func:`block_thomas_factor`, :func:`block_thomas_apply`), O(n B^3).
+    Returns (x, ok); ok is False when a Schur complement is singular or the residual
+    exceeds 1e-9 of the right-hand side (then solve with :func:`gbsv` on
+    :func:`blocks_band`)."""
+    Sinv, ok = block_thomas_factor(D, c)
+    if not ok:
+        return rhs.copy(), False
+    x = block_thomas_apply(Sinv, c, rhs)
+    return x, block_residual_ok(D, c, x, rhs)
 
 
 @njit(cache=True, error_model="numpy")
