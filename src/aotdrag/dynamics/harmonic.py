@@ -343,7 +343,7 @@ def _mean_static(bar: HarmonicBar, f0: np.ndarray) -> np.ndarray:
 
 def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
                 threshold=DEFAULT_THRESHOLD, eta=ETA, U0=None,
-                gain=DF_GAIN, step_tol=None) -> HarmonicResult:
+                gain=DF_GAIN, step_tol=None, res_tol=R_TOL) -> HarmonicResult:
     """Frequency-domain response of ``bar`` to one or several tools.
 
     Each tool k (node, F_e, omega) is solved alone (``harmonics`` = 1: describing function;
@@ -353,8 +353,8 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
     combined as sqrt(sum_k A_k^2) per node (the rule of
     :func:`aotdrag.aot.velocity_amplitude`) and the mean friction from Eq. 5 with it.
     ``step_tol``: the AFT Newton's step tolerance (relative to the amplitude scale;
-    default :func:`~aotdrag.dynamics.harmonic_aft.harmonic_balance`'s); the residual
-    tolerance R_TOL F_e holds either way.
+    default :func:`~aotdrag.dynamics.harmonic_aft.harmonic_balance`'s); ``res_tol``: its
+    residual tolerance, times F_e (R_TOL; looser only for a predictor).
     """
     t0 = time.perf_counter()
     nodes = [int(k) for k in np.atleast_1d(nodes)]
@@ -387,6 +387,7 @@ def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,
                 iters += first.iterations
                 start = first.U
             sol = harmonic_balance(bar, k, F, w, harmonics=H, eta=eta, U0=start,
+                                   res_tol=res_tol,
                                    **({} if step_tol is None else {"tol": step_tol}))
         iters += sol.iterations
         # peaks on at least ENVELOPE_SAMPLES, finer than the AFT needs for the harmonics

@@ -156,11 +156,13 @@ def mean_friction(bar: HarmonicBar, U: np.ndarray, omega: float, eta: float = ET
 
 
 def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, harmonics=5,
-                     *, eta=ETA, tol=1e-6, max_iter=40, U0=None) -> _Solve:
+                     *, eta=ETA, tol=1e-6, max_iter=40, U0=None, res_tol=R_TOL) -> _Solve:
     """H-harmonic balance with AFT friction for one tool at ``node`` (module docstring).
 
     Unknowns per node (Re U_1..U_H, Im U_1..U_H); ``U0`` (n+1, <=H complex) starts Newton
-    (:func:`aotdrag.dynamics.harmonic.describing_function` gives one). Returns complex U (n+1, H).
+    (:func:`aotdrag.dynamics.harmonic.describing_function` gives one). Converged when the
+    Newton step is below ``tol`` of the amplitude scale and ||r|| below ``res_tol`` F_e
+    (default R_TOL; a predictor may ask less). Returns complex U (n+1, H).
     """
     H = int(harmonics)
     if H < 1:
@@ -177,7 +179,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
     Ustart = np.zeros((nn, H), complex)
     Ustart[:, :min(H, U0.shape[1])] = U0[:, :H]
     u_ref = max(float(np.max(np.abs(Ustart))), 1e-12)
-    r_tol = R_TOL * abs(float(force))
+    r_tol = float(res_tol) * abs(float(force))
 
     def unpack(x):
         X = x.reshape(nn, B)

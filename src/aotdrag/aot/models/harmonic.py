@@ -16,6 +16,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ...dynamics.harmonic_base import R_TOL
 from ...friction import averaged
 from ..elements import moving_fraction
 from ..influence import influence_on_string
@@ -47,6 +48,10 @@ _PREDICTOR_ETA = parameter("harmonic", "predictor_eta_factor")
 #: already below R_TOL F_e (on the issue-24 lateral a WOB step's pass: 4 steps instead of
 #: 2); the family's gains move by < 1e-5 relative (benchmarks/README.md, issue 24).
 NEWTON_STEP_TOL = 1e-4
+#: Residual tolerance (times F_e) of the predictor pass, for R_TOL = 1e-6 of the others: it
+#: only starts the next pass (at the case's eta, from the contact force it produced), whose
+#: own tolerance sets the answer; its last Newton steps crawled from 1e-4 to 1e-6.
+PREDICTOR_RES_TOL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -125,13 +130,15 @@ def _moved(warm: HarmonicWarmStart | None, grid, tools, harmonics):
 
 
 def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONICS,
-                      mu_reference=None, U0=None, gain=HARMONIC_GAIN, eta=None):
+                      mu_reference=None, U0=None, gain=HARMONIC_GAIN, eta=None,
+                      predictor=False):
     """Frequency-domain axial response of the case's string to ``tools`` (AotSpec list):
     :func:`aotdrag.dynamics.harmonic.solve_tools` on :func:`harmonic_grid` (the mesh's EA,
     mass, the given contact force f_n (N/m), Eq. 1 friction; top held, bit free, as
     ``aotdrag dynamic``), slip = the operation's axial speed, rotation as the surface
-    speed. ``U0``: a :class:`HarmonicWarmStart`, or None. Returns (HarmonicResult on the
-    grid, the grid)."""
+    speed. ``U0``: a :class:`HarmonicWarmStart`, or None. ``predictor``: solve to
+    :data:`PREDICTOR_RES_TOL` only (a coupling's predictor pass). Returns (HarmonicResult
+    on the grid, the grid)."""
     from ...dynamics import harmonic
     mu_ref = reference_friction(mesh, op)[0] if mu_reference is None else mu_reference
     active = [a for a in tools if a.force > 0]
@@ -150,7 +157,8 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
     res = harmonic.solve_tools(bar, grid.tool_nodes, [a.force for a in active],
                                [a.omega for a in active], harmonics,
                                U0=_moved(U0, grid, active, harmonics), gain=gain, eta=eta,
-                               step_tol=NEWTON_STEP_TOL)
+                               step_tol=NEWTON_STEP_TOL,
+                               res_tol=PREDICTOR_RES_TOL if predictor else R_TOL)
     if len(active) == 1 and res.harmonics > 1 and np.any(grid.mu_s != grid.mu_d):
         from ...dynamics.harmonic_aft import mean_friction
         from ...dynamics.lumping import lump
@@ -171,6 +179,11 @@ def _pass_eta(settings: HarmonicSettings, warm) -> float:
     return eta if warm is not None else _PREDICTOR_ETA * eta
 
 
+def _predictor(settings: HarmonicSettings, warm) -> bool:
+    """This pass is the coupling's predictor (solved at another eta than the answer's)."""
+    return _pass_eta(settings, warm) != float(settings.eta or HARMONIC_ETA)
+
+
 def friction(ctx: AotContext) -> AotFriction:
     """U(x) from the frequency domain, μ̄ per element (module docstring)."""
     mesh, op, s = ctx.mesh, ctx.operation, ctx.settings
@@ -179,7 +192,7 @@ def friction(ctx: AotContext) -> AotFriction:
     res, grid = harmonic_response(
         mesh, op, fn, ctx.tools, int(s.harmonics or default_harmonics(op)), mu_ax0,
         U0=ctx.warm_start, gain=HARMONIC_GAIN if s.gain is None else float(s.gain),
-        eta=_pass_eta(s, ctx.warm_start))
+        eta=_pass_eta(s, ctx.warm_start), predictor=_predictor(s, ctx.warm_start))
     md_e = mesh.md_e
     vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
     env_e = np.interp(md_e, grid.md, res.envelope)
@@ -228,7 +241,7 @@ def friction(ctx: AotContext) -> AotFriction:
                    "tools": len(res.tools), "harmonics": int(res.harmonics),
                    "iterations": int(res.iterations), "grid_nodes": int(grid.md.size),
                    # a cold pass solves at a coarser eta (_pass_eta): a predictor only
-                   "predictor": _pass_eta(s, ctx.warm_start) != float(s.eta or HARMONIC_ETA)}
+                   "predictor": _predictor(s, ctx.warm_start)}
     warnings = []
     if not diagnostics["converged"]:
         warnings.append(limit_warning("solve_not_converged", model=ctx.kind))
