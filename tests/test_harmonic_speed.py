@@ -342,3 +342,133 @@ def test_compiled_amplitudes_equal_the_fft_time_history(H, nt):
                              90.0, ct[:1], st[:1])
     np.testing.assert_allclose(env, 0.5 * (u.max(axis=1) - u.min(axis=1)), rtol=1e-13)
     np.testing.assert_allclose(vel, 0.5 * (v.max(axis=1) - v.min(axis=1)), rtol=1e-13)
+
+
+# --------------------------------------------------------------------------------------
+# One solve made cheaper (issue 24): the answer moves only within the solver's tolerance
+# --------------------------------------------------------------------------------------
+
+def _sliding_bar(n=200, length=2000.0, rop=0.005):
+    h = np.full(n, length / n)
+    return hm.bar_from_elements(h, E * AREA, RHO * AREA, FN, 0.3, 0.3, None, rop)
+
+
+def test_gain_converges_in_the_aft_sample_count(monkeypatch):
+    """H = 3, eta = 0.05 on a sliding bar: the mean tension change at N_t = 64 .. 512
+    samples per period converges on N_t = 1,024 (the sampled law aliases less as N_t
+    grows), and the shipped rule (one sample per regularisation width, 128) is within
+    1e-6 of it."""
+    bar = _sliding_bar()
+    gains = {}
+    for c in (math.pi, 2 * math.pi, 4 * math.pi, 8 * math.pi, 16 * math.pi):
+        monkeypatch.setattr(ha, "SAMPLES_TIMES_ETA", c)
+        res = hm.solve_tools(bar, 100, 50e3, 100.0, 3, eta=0.05)
+        assert res.converged
+        gains[ha.samples(3, 0.05)] = res.hookload_change
+    assert sorted(gains) == [64, 128, 256, 512, 1024]
+    ref = gains[1024]
+    err = [abs(gains[n] - ref) / abs(ref) for n in (64, 128, 256, 512)]
+    assert all(b < a for a, b in zip(err, err[1:]))           # converging
+    assert err[0] > 1e-7                                      # the coarse grid does alias
+    monkeypatch.undo()
+    assert ha.samples(3, 0.05) == 128
+    assert err[1] < 1e-6
+
+
+def test_nodes_without_contact_force_are_skipped_exactly():
+    """Nodes with no contact force (a vertical stretch) carry only the reference friction:
+    the kernel skips them, and its harmonics still equal the full-FFT reference."""
+    import dataclasses
+    base = _bar(n=120, length=1200.0, rop=0.004)
+    zero = np.zeros(base.n_nodes, bool)
+    zero[10:50] = True
+    bar = dataclasses.replace(base, p_s=np.where(zero, 0.0, base.p_s),
+                              p_d=np.where(zero, 0.0, base.p_d),
+                              p_ref=np.where(zero, 0.0, base.p_ref))
+    H, eta, omega = 3, 0.05, 90.0
+    U = _amplitudes(bar, H, 2e-4)
+    eps = ha.regularisation(bar, U, omega, eta)
+    nt = ha.samples(H, eta)
+    F0, G0, _ = ha._aft_reference(bar, U, omega, nt, eps, True)
+    F1, G1, _ = ha._aft(bar, U, omega, nt, eps, True)
+    np.testing.assert_allclose(F1, F0, rtol=0, atol=1e-13 * float(np.max(bar.p_d)))
+    np.testing.assert_allclose(G1, G0, rtol=0, atol=1e-12 * float(np.max(np.abs(G0))))
+    assert np.all(F1[zero, 1:] == 0) and np.all(G1[zero] == 0)
+
+
+def test_aft_in_the_viscous_limit_is_the_linear_bar():
+    """Closed form: rotating fast (v_rot >> u') with no axial slip, P w / sqrt(w^2 + v_rot^2)
+    is the viscous force (P / v_rot) w, so the three-harmonic balance at the shipped sample
+    count must give the linear bar (K - omega^2 M + i omega C) U_1 = -i F_e e_tool, with no
+    higher harmonics (to O((u'/v_rot)^2))."""
+    n, length, v_rot = 100, 1000.0, 20.0
+    h = np.full(n, length / n)
+    bar = hm.bar_from_elements(h, E * AREA, RHO * AREA, FN, 0.3, 0.3, None, 0.0,
+                               v_rot=np.full(n, v_rot))
+    omega, force, node = 60.0, 2e3, 50
+    start = hm.describing_function(bar, node, force, omega).U
+    sol = ha.harmonic_balance(bar, node, force, omega, harmonics=3, eta=0.05, U0=start)
+    assert sol.converged
+    nn = bar.n_nodes
+    K = np.zeros((nn, nn))
+    for e, k in enumerate(bar.ke):
+        K[e:e + 2, e:e + 2] += k * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    A = K - omega ** 2 * np.diag(bar.m) + 1j * omega * np.diag(bar.p_d / v_rot)
+    rhs = np.zeros(nn, complex)
+    rhs[node] = -1j * force
+    A[0, :], A[0, 0], rhs[0] = 0.0, 1.0, 0.0                 # the top is held
+    lin = np.linalg.solve(A, rhs)
+    vel = omega * float(np.max(np.abs(lin)))
+    assert vel < 0.05 * v_rot                                  # the linear limit holds
+    np.testing.assert_allclose(sol.U[:, 0], lin, rtol=0, atol=1e-3 * np.max(np.abs(lin)))
+    assert np.max(np.abs(sol.U[:, 1:])) < 1e-3 * np.max(np.abs(lin))
+
+
+def test_chord_steps_reach_the_newton_solution(monkeypatch):
+    """Reusing the factorised Newton matrix after a well-contracting step (chord steps)
+    reaches the plain Newton solution within the solver's tolerance, with fewer
+    factorisations."""
+    from aotdrag.dynamics import harmonic_base as hb
+    bar = _sliding_bar(n=300, length=3000.0, rop=0.004)
+    start = hm.describing_function(bar, 150, 40e3, 100.0).U
+    count = {"n": 0}
+    factor = hb.block_thomas_factor
+
+    def counted(D, c):
+        count["n"] += 1
+        return factor(D, c)
+    monkeypatch.setattr(hb, "block_thomas_factor", counted)
+    out = {}
+    for rho in (0.0, hb.CHORD_CONTRACTION):
+        monkeypatch.setattr(hb, "CHORD_CONTRACTION", rho)
+        count["n"] = 0
+        sol = ha.harmonic_balance(bar, 150, 40e3, 100.0, harmonics=3, eta=0.05, U0=start)
+        assert sol.converged
+        out[rho] = (sol, count["n"])
+    (newton, n_newton), (chord, n_chord) = out[0.0], out[hb.CHORD_CONTRACTION]
+    assert hb.CHORD_CONTRACTION > 0 and n_chord < n_newton
+    scale = float(np.max(np.abs(newton.U)))
+    np.testing.assert_allclose(chord.U, newton.U, rtol=0, atol=1e-4 * scale)
+    np.testing.assert_allclose(chord.mean, newton.mean, rtol=0,
+                               atol=1e-4 * float(np.max(bar.p_d)))
+
+
+def test_predictor_tolerance_leaves_the_coupled_gain(monkeypatch):
+    """The coupling's predictor pass solved to 1e-4 F_e instead of 1e-6: the coupled
+    hookload of a family well moves by less than the coupling's own tolerance."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parent))
+    import aotdrag
+    from aotdrag import model
+    from aotdrag.aot.models.coupling import COUPLED_TOL
+    from aotdrag.aot.models import harmonic as hmodel
+    from well_family import _well
+    _name, text = _well(0, np.random.default_rng(11))           # family-00, short
+    case = aotdrag.load_case(text)
+    loose = model.run(case)
+    monkeypatch.setattr(hmodel, "PREDICTOR_RES_TOL", 1e-6)
+    tight = model.run(case)
+    gain = tight.hookload - tight.base.hookload
+    assert gain > 10e3
+    assert abs(loose.hookload - tight.hookload) <= COUPLED_TOL * gain
