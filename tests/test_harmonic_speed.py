@@ -454,8 +454,9 @@ def test_chord_steps_reach_the_newton_solution(monkeypatch):
 
 
 def test_predictor_tolerance_leaves_the_coupled_gain(monkeypatch):
-    """The coupling's predictor pass solved to 1e-4 F_e instead of 1e-6: the coupled
-    hookload of a family well moves by less than the coupling's own tolerance."""
+    """The coupling's predictor pass solved to its loose tolerance instead of the answer's
+    (step 1e-4, residual 1e-6 F_e): the coupled hookload of a family well moves by less
+    than the coupling's own tolerance."""
     import sys
     from pathlib import Path
     sys.path.insert(0, str(Path(__file__).parent))
@@ -467,7 +468,8 @@ def test_predictor_tolerance_leaves_the_coupled_gain(monkeypatch):
     _name, text = _well(0, np.random.default_rng(11))           # family-00, short
     case = aotdrag.load_case(text)
     loose = model.run(case)
-    monkeypatch.setattr(hmodel, "PREDICTOR_RES_TOL", 1e-6)
+    assert hmodel.PREDICTOR_TOL > 1e-3
+    monkeypatch.setattr(hmodel, "PREDICTOR_TOL", 1e-6)
     tight = model.run(case)
     gain = tight.hookload - tight.base.hookload
     assert gain > 10e3

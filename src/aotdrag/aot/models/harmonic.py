@@ -48,10 +48,11 @@ _PREDICTOR_ETA = parameter("harmonic", "predictor_eta_factor")
 #: already below R_TOL F_e (on the issue-24 lateral a WOB step's pass: 4 steps instead of
 #: 2); the family's gains move by < 1e-5 relative (benchmarks/README.md, issue 24).
 NEWTON_STEP_TOL = 1e-4
-#: Residual tolerance (times F_e) of the predictor pass, for R_TOL = 1e-6 of the others: it
-#: only starts the next pass (at the case's eta, from the contact force it produced), whose
-#: own tolerance sets the answer; its last Newton steps crawled from 1e-4 to 1e-6.
-PREDICTOR_RES_TOL = 1e-4
+#: Tolerance of the predictor pass, both its Newton step (relative to the amplitude) and
+#: its residual (times F_e), for NEWTON_STEP_TOL and R_TOL = 1e-6 of the passes that give
+#: the answer: it only starts the next pass (at the case's eta, from the contact force it
+#: produced), whose own tolerances set the answer.
+PREDICTOR_TOL = parameter("harmonic", "predictor_tol")
 
 
 @dataclass(frozen=True)
@@ -137,7 +138,7 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
     mass, the given contact force f_n (N/m), Eq. 1 friction; top held, bit free, as
     ``aotdrag dynamic``), slip = the operation's axial speed, rotation as the surface
     speed. ``U0``: a :class:`HarmonicWarmStart`, or None. ``predictor``: solve to
-    :data:`PREDICTOR_RES_TOL` only (a coupling's predictor pass). Returns (HarmonicResult
+    :data:`PREDICTOR_TOL` only (a coupling's predictor pass). Returns (HarmonicResult
     on the grid, the grid)."""
     from ...dynamics import harmonic
     mu_ref = reference_friction(mesh, op)[0] if mu_reference is None else mu_reference
@@ -157,8 +158,8 @@ def harmonic_response(mesh, op, contact_force, tools, harmonics=HARMONIC_HARMONI
     res = harmonic.solve_tools(bar, grid.tool_nodes, [a.force for a in active],
                                [a.omega for a in active], harmonics,
                                U0=_moved(U0, grid, active, harmonics), gain=gain, eta=eta,
-                               step_tol=NEWTON_STEP_TOL,
-                               res_tol=PREDICTOR_RES_TOL if predictor else R_TOL)
+                               step_tol=PREDICTOR_TOL if predictor else NEWTON_STEP_TOL,
+                               res_tol=PREDICTOR_TOL if predictor else R_TOL)
     if len(active) == 1 and res.harmonics > 1 and np.any(grid.mu_s != grid.mu_d):
         from ...dynamics.harmonic_aft import mean_friction
         from ...dynamics.lumping import lump
