@@ -474,3 +474,27 @@ def test_predictor_tolerance_leaves_the_coupled_gain(monkeypatch):
     gain = tight.hookload - tight.base.hookload
     assert gain > 10e3
     assert abs(loose.hookload - tight.hookload) <= COUPLED_TOL * gain
+
+
+def test_newton_matrix_solves_again_with_its_factors():
+    """A Newton matrix solved twice (the chord steps reuse it) gives the dense solve both
+    times, on the block path (factors kept) and on the pivoting band path (LU in place on
+    a copy)."""
+    from aotdrag.dynamics.harmonic_base import _System
+    bar = _bar(n=30, length=300.0, rop=0.004)
+    B, nn = 4, bar.n_nodes
+    rng = np.random.default_rng(3)
+    blocks = rng.normal(size=(nn, B, B)) * 1e5
+    diag = rng.normal(size=(nn, B)) * 1e3
+    ab = _banded(bar, blocks, diag, B)
+    dense = np.zeros((nn * B, nn * B))
+    for j in range(nn * B):
+        for i in range(max(0, j - B), min(nn * B, j + B + 1)):
+            dense[i, j] = ab[B + i - j, j]
+    D = np.stack([dense[i * B:(i + 1) * B, i * B:(i + 1) * B] for i in range(nn)])
+    c = np.array([dense[i * B, (i + 1) * B] for i in range(nn - 1)])
+    for system in (_System(bar, blocks, diag, B), _System(None, B=B, tridiagonal=(D, c))):
+        for _ in range(2):
+            rhs = rng.normal(size=nn * B)
+            np.testing.assert_allclose(system.solve(rhs), np.linalg.solve(dense, rhs),
+                                       rtol=1e-8, atol=1e-12)

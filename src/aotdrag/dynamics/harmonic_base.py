@@ -108,7 +108,7 @@ class _System:
         self.tridiagonal = tridiagonal          # (D, c) of aft_blocks, or None
         if work is None and tridiagonal is None:
             ab = _banded(bar, blocks, diag_k, B)
-            work = np.empty((3 * B + 1, ab.shape[1]), order="F")
+            work = np.zeros((3 * B + 1, ab.shape[1]), order="F")   # fill-in rows zero
             work[B:] = ab
         self._work, self.B, self.blocks = work, B, node_blocks
 
@@ -136,11 +136,14 @@ class _System:
                 if block_residual_ok(*self.tridiagonal, x, rhs):
                     return x
             self._work = None           # gbsv factorises in place: a fresh band each time
-        elif self.blocks:
-            x, ok = block_thomas(self.work, B, rhs)
-            if ok:
-                return x
-        x, info = gbsv(self.work, B, B, rhs)          # LU in place
+            work = self.work
+        else:
+            if self.blocks:
+                x, ok = block_thomas(self.work, B, rhs)
+                if ok:
+                    return x
+            work = self.work.copy(order="F")      # kept for a next solve (chord steps)
+        x, info = gbsv(work, B, B, rhs)          # LU in place
         if info != 0:
             raise np.linalg.LinAlgError(f"singular Newton matrix (dgbsv info {info})")
         return x
