@@ -27,7 +27,7 @@ from .harmonic_base import (
     _System,
     _with_continuation,
 )
-from .harmonic_kernels import aft_blocks, aft_eval, dft_tables
+from .harmonic_kernels import aft_blocks, aft_eval, dft_tables, norm2
 
 __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regularisation",
            "samples", "time_history"]
@@ -44,8 +44,17 @@ __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regulari
 EXACT_JACOBIAN = False
 
 
+#: AFT samples per period times eta: one sample per regularisation width (the sign's
+#: transition spans about eta of the phase). Two per width (4 pi) moved no gain of the 57
+#: family wells by more than 0.06 % at twice the cost (benchmarks/README.md, "One
+#: solve"); half a sample per width 0.35 % on the 23 slide wells.
+SAMPLES_TIMES_ETA = 2.0 * math.pi
+
+
 def samples(H: int, eta: float) -> int:
-    need = max(8 * H + 8, math.ceil(4 * math.pi / eta))
+    """AFT samples per period N_t for H harmonics at regularisation ``eta``: a power of
+    two, at least 8 H + 8 and :data:`SAMPLES_TIMES_ETA` / eta."""
+    need = max(8 * H + 8, math.ceil(SAMPLES_TIMES_ETA / eta))
     return 1 << math.ceil(math.log2(need))
 
 
@@ -147,11 +156,13 @@ def mean_friction(bar: HarmonicBar, U: np.ndarray, omega: float, eta: float = ET
 
 
 def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, harmonics=5,
-                     *, eta=ETA, tol=1e-6, max_iter=40, U0=None) -> _Solve:
+                     *, eta=ETA, tol=1e-6, max_iter=40, U0=None, res_tol=R_TOL) -> _Solve:
     """H-harmonic balance with AFT friction for one tool at ``node`` (module docstring).
 
     Unknowns per node (Re U_1..U_H, Im U_1..U_H); ``U0`` (n+1, <=H complex) starts Newton
-    (:func:`aotdrag.dynamics.harmonic.describing_function` gives one). Returns complex U (n+1, H).
+    (:func:`aotdrag.dynamics.harmonic.describing_function` gives one). Converged when the
+    Newton step is below ``tol`` of the amplitude scale and ||r|| below ``res_tol`` F_e
+    (default R_TOL; a predictor may ask less). Returns complex U (n+1, H).
     """
     H = int(harmonics)
     if H < 1:
@@ -171,7 +182,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
     Ustart = np.zeros((nn, H), complex)
     Ustart[:, :min(H, U0.shape[1])] = U0[:, :H]
     u_ref = max(float(np.max(np.abs(Ustart))), 1e-12)
-    r_tol = R_TOL * abs(float(force))
+    r_tol = float(res_tol) * abs(float(force))
 
     def unpack(x):
         X = x.reshape(nn, B)
@@ -221,7 +232,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
             and np.array_equal(last["x"], x)):
         evaluate(x, 1.0, False)
     r = last["r"]
-    nr = float(np.linalg.norm(r))
+    nr = norm2(r)
     return _Solve(unpack(x), info["it"], bool(np.isfinite(r).all()) and nr <= r_tol, nr,
                   steps, mean=last["mean"].copy())
 
