@@ -137,7 +137,7 @@ def test_weight_transfer_is_monotone_and_aot_holds_more_weight(kw):
         assert np.all((efficiency > 0) & (efficiency <= 1 + 1e-9))
     assert np.all(wt.hookload_N > wt.hookload_without_aot_N)
     rows = wt.to_dict()
-    assert set(rows[0]) == {"wob_N", "hookload_N", "hookload_without_aot_N"}
+    assert set(rows[0]) == {"wob_N", "hookload_N", "hookload_without_aot_N", "model_run"}
 
 
 def test_reach_is_where_the_limit_profile_crosses_the_wob():

@@ -36,6 +36,8 @@ from ..tnd import checks
 #: Default tolerances: WOB (N) and bit depth (m).
 WOB_TOL = 100.0
 DEPTH_TOL = 1.0
+#: A weight-transfer check passes within this fraction of the tolerance.
+WT_ACCEPT = 0.25
 #: Weight-transfer efficiency −dW/dH below which the ``lockup`` criterion is met.
 EFFICIENCY = 0.05
 #: Largest WOB searched (N): beyond it nothing is "found".
@@ -45,13 +47,30 @@ LIMIT_MODES = ("slide", "drill_rotating")
 
 # --- the bracketing root finder -----------------------------------------------------------
 
-def first_break(margin, lo, hi, tol, m_lo=None, m_hi=None, max_iter=200):
+def _aim(r, lo, hi, tol):
+    """Where to evaluate next when a cheap model predicts the root at ``r`` in (lo, hi):
+    one tolerance from an end less than a tolerance from ``r`` (the bracket closes there
+    if the prediction holds), else half a tolerance past ``r`` (so that the next
+    prediction, from the other side, closes it)."""
+    if hi - r < tol and hi - r <= r - lo:
+        return hi - tol
+    if r - lo < tol:
+        return lo + tol
+    if hi - r < tol:
+        return hi - tol
+    return r + 0.5 * tol
+
+
+def first_break(margin, lo, hi, tol, m_lo=None, m_hi=None, max_iter=200, predict=None):
     """Bracket the first x in [lo, hi] where ``margin(x)`` ≥ 0 (margin(lo) < 0 ≤
     margin(hi)), to hi − lo ≤ ``tol``.
 
     False position with the Illinois modification (superlinear on smooth margins), a
     bisection step whenever the bracket has not halved in two steps or a margin is
     infinite, so a jump (an Eq. 11 regime change, a lock-up) is still bracketed.
+    ``predict(lo, hi)``: optional, a cheap model's root in (lo, hi) (or None), used instead
+    of the false-position step while the bracket keeps halving (:func:`_aim` places the
+    evaluation): with a good prediction the bracket closes in two evaluations.
     Returns (lo, hi, margin(lo), margin(hi), evaluations)."""
     n = 0
     if m_lo is None:
@@ -65,7 +84,14 @@ def first_break(margin, lo, hi, tol, m_lo=None, m_hi=None, max_iter=200):
     widths = [hi - lo, hi - lo]
     while hi - lo > tol and n < max_iter:
         halved = widths[-1] <= 0.5 * widths[-3] if len(widths) >= 3 else True
-        if math.isfinite(w_lo) and math.isfinite(w_hi) and w_hi > w_lo and halved:
+        x = None
+        if predict is not None and halved:
+            r = predict(lo, hi)
+            if r is not None and lo < r < hi:
+                x = _aim(r, lo, hi, tol)
+        if x is not None:
+            pass
+        elif math.isfinite(w_lo) and math.isfinite(w_hi) and w_hi > w_lo and halved:
             x = (lo * w_hi - hi * w_lo) / (w_hi - w_lo)
             # at least tol/2 inside the ends, so that the bracket can close on either side
             x = min(max(x, lo + 0.5 * tol), hi - 0.5 * tol)
@@ -94,7 +120,12 @@ class WobLimit:
 
     ``wob_N`` is the smallest WOB at which ``limited_by`` breaks (None: not up to
     ``ceiling_N``); ``bracket_N`` = (lo, hi), hi = ``wob_N``, hi − lo ≤ ``tolerance_N``;
-    ``md_m`` where it breaks; ``result`` the :class:`~aotdrag.model.Result` at ``wob_N``."""
+    ``md_m`` where it breaks; ``result`` the :class:`~aotdrag.model.Result` at ``wob_N``;
+    ``runs`` the model runs of the search. The flags are kept apart: ``lockup`` (the
+    string at ``wob_N`` is locked up: needs a push, or no static solution) and
+    ``not_converged`` (a solve at ``wob_N`` or at the bracket's lower end did not
+    converge: the numbers are the last iterate's, not a lock-up), with
+    ``not_converged_wob_N`` every WOB of the search whose run did not converge."""
 
     criterion: str
     limited_by: str | None
@@ -106,6 +137,9 @@ class WobLimit:
     aot: bool
     message: str
     result: object = field(default=None, repr=False)
+    lockup: bool = False
+    not_converged: bool = False
+    not_converged_wob_N: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         d = {k: v for k, v in dataclasses.asdict(self).items() if k != "result"}
@@ -115,19 +149,30 @@ class WobLimit:
 
 @dataclass
 class WeightTransfer:
-    """Surface hookload against WOB (N), with the AOTs and without them."""
+    """Surface hookload against WOB (N), with the AOTs and without them. ``model_run``:
+    where the hookload with the AOTs is a model run (True) or the frozen-friction T&D
+    between model runs (False; within ``tolerance_N`` of a model run, see
+    :func:`weight_transfer`); the hookload without the AOTs is exact everywhere."""
 
     wob_N: np.ndarray
     hookload_N: np.ndarray
     hookload_without_aot_N: np.ndarray
+    model_run: np.ndarray | None = None
+    tolerance_N: float | None = None
+
+    def _runs(self):
+        return np.ones(len(self.wob_N), bool) if self.model_run is None else self.model_run
 
     def to_frame(self) -> pd.DataFrame:
         return pd.DataFrame({"wob_N": self.wob_N, "hookload_N": self.hookload_N,
-                             "hookload_without_aot_N": self.hookload_without_aot_N})
+                             "hookload_without_aot_N": self.hookload_without_aot_N,
+                             "model_run": self._runs()})
 
     def to_dict(self) -> list[dict]:
-        return [{"wob_N": float(w), "hookload_N": float(h), "hookload_without_aot_N": float(b)}
-                for w, h, b in zip(self.wob_N, self.hookload_N, self.hookload_without_aot_N)]
+        return [{"wob_N": float(w), "hookload_N": float(h), "hookload_without_aot_N": float(b),
+                 "model_run": bool(r)}
+                for w, h, b, r in zip(self.wob_N, self.hookload_N, self.hookload_without_aot_N,
+                                      self._runs())]
 
 
 @dataclass
@@ -220,30 +265,85 @@ def _settings(case, criterion, min_hookload):
     return criterion, float(lim.min_hookload if min_hookload is None else min_hookload)
 
 
-def _runner(case, bit_depth=None, cont=None):
-    """model.run at a WOB through the one sweep path (:class:`aotdrag.sweep.Continuation`:
-    each WOB warm-started from the nearest one solved), memoised (a bracket revisits its
-    ends)."""
-    cache = {}
-    cont = Continuation(case) if cont is None else cont
-    op0 = case.operation if bit_depth is None else dataclasses.replace(
-        case.operation, bit_depth=float(bit_depth))
+class _Frozen:
+    """The T&D at one WOB with the friction of a model run nearby held fixed (what a
+    result offers a margin: ``tnd`` and ``warnings``)."""
 
-    def run(wob):
+    __slots__ = ("tnd", "warnings")
+
+    def __init__(self, tnd, warnings):
+        self.tnd, self.warnings = tnd, warnings
+
+
+class _Search:
+    """The model runs of one search at one bit depth: :func:`aotdrag.model.run` through one
+    :class:`~aotdrag.sweep.Continuation` (each WOB warm-started from the nearest one
+    solved), memoised per WOB (a bracket revisits its ends), and the cheap model that
+    predicts between them: the static T&D at another WOB with a run's friction μ̄(x)
+    frozen (:meth:`frozen`, one soft- or stiff-string solve, no AOT model)."""
+
+    def __init__(self, case, bit_depth=None, cont=None):
+        self.case = case
+        self.cont = Continuation(case) if cont is None else cont
+        self.op0 = case.operation if bit_depth is None else dataclasses.replace(
+            case.operation, bit_depth=float(bit_depth))
+        self.cache: dict = {}
+        self.margins: dict = {}     # WOB -> margin, in the order evaluated
+
+    def op(self, wob):
+        return dataclasses.replace(self.op0, wob=max(float(wob), 0.0))
+
+    def __call__(self, wob):
         key = round(float(wob), 6)
-        if key not in cache:
-            cache[key] = cont.run(dataclasses.replace(op0, wob=max(float(wob), 0.0)),
-                                  case=case)
-        return cache[key]
-    run.cache = cache
-    return run
+        if key not in self.cache:
+            own = self.cont.case is self.case
+            self.cache[key] = self.cont.run(self.op(wob), case=None if own else self.case)
+        return self.cache[key]
+
+    def friction(self, wob, near, other=None):
+        """μ_axial, μ_tangential per element at ``wob``: the model run ``near``'s (a Result
+        at this depth), or, with a second run ``other``, linear in WOB through both (and
+        beyond them: a secant, clipped at 0); None without an AOT result."""
+        a = near.with_aot
+        if a is None:
+            return None
+        if other is None or other.with_aot is None or other.wob == near.wob:
+            return a.mu_axial, a.mu_tangential
+        b = other.with_aot
+        f = (float(wob) - near.wob) / (other.wob - near.wob)
+        return (np.maximum(a.mu_axial + f * (b.mu_axial - a.mu_axial), 0.0),
+                np.maximum(a.mu_tangential + f * (b.mu_tangential - a.mu_tangential), 0.0))
+
+    def frozen(self, wob, near, other=None) -> _Frozen | None:
+        """The static T&D at ``wob`` with the friction of :meth:`friction` (no AOT model
+        run), on ``near``'s mesh; None when it has no solution."""
+        from ..model import static_tnd
+        from ..tnd.stiff import ConvergenceError
+        op = self.op(wob)
+        mu = self.friction(wob, near, other)
+        try:
+            tnd = static_tnd(self.case, near.mesh, op) if mu is None else static_tnd(
+                self.case, near.mesh, op, *mu)
+        except ConvergenceError:
+            return None
+        return _Frozen(tnd, checks.check(tnd, near.mesh, op.mode, self.case.limits))
+
+    def not_converged(self) -> list[float]:
+        return sorted(w for w, r in self.cache.items() if r.not_converged)
+
+
+def _runner(case, bit_depth=None, cont=None):
+    """model.run at a WOB through the one sweep path, memoised (a :class:`_Search`)."""
+    return _Search(case, bit_depth, cont)
 
 
 def _margin_fn(run, criterion, min_hookload, efficiency, tol):
     """margin(wob) ≥ 0 where the criterion (or the hookload floor) breaks, N, and the MD /
-    the criterion responsible at a WOB."""
+    the criterion responsible at a WOB. ``run(wob)``: a result (``tnd``, ``warnings``)."""
     def parts(w):
         r = run(w)
+        if r is None:               # no solution of the frozen-friction T&D: as a lock-up
+            return math.inf, None, math.inf
         t = r.tnd
         hook = checks.hookload_margin(t, min_hookload)
         if criterion in ("helical", "sinusoidal"):
@@ -257,7 +357,8 @@ def _margin_fn(run, criterion, min_hookload, efficiency, tol):
             else:
                 # weight-transfer efficiency dW / d(slack-off) over one step up
                 step = max(tol, 1e3)
-                slack = t.hookload - run(w + step).tnd.hookload
+                up = run(w + step)
+                slack = t.hookload - (math.nan if up is None else up.tnd.hookload)
                 eff = step / slack if slack > 0 else math.inf
                 m, md = (efficiency - eff) * 1e6, 0.0   # scaled to N per unit efficiency
         return m, md, hook
@@ -268,24 +369,72 @@ def _margin_fn(run, criterion, min_hookload, efficiency, tol):
     return margin, parts
 
 
+def _predictor(search, criterion, min_hookload, efficiency, tol):
+    """``predict(lo, hi)``: the root in (lo, hi) of the margin of the frozen-friction T&D
+    with μ̄(x) through the two latest model runs (a secant in WOB; the latest run's alone
+    at first), shifted to equal the latest run's margin there; None when it does not
+    change sign in (lo, hi)."""
+    def predict(lo, hi):
+        if not search.margins:
+            return None
+        keys = list(search.margins)
+        w_near = keys[-1]
+        near = search(w_near)
+        other = search(keys[-2]) if len(keys) > 1 else None
+        cache = {}
+
+        def frozen(w):
+            key = round(float(w), 6)
+            if key not in cache:
+                cache[key] = search.frozen(w, near, other)
+            return cache[key]
+        cheap, _ = _margin_fn(frozen, criterion, min_hookload, efficiency, tol)
+        shift = search.margins[w_near] - cheap(w_near)
+        if not math.isfinite(shift):
+            shift = 0.0
+
+        def s(w):
+            return cheap(w) + shift
+        s_lo, s_hi = s(lo), s(hi)
+        if not (s_lo < 0 <= s_hi):
+            return None
+        return first_break(s, lo, hi, 0.05 * tol, s_lo, s_hi)[1]
+    return predict
+
+
 def max_wob(case, criterion=None, min_hookload=None, tol=WOB_TOL, efficiency=EFFICIENCY,
-            bit_depth=None, ceiling=WOB_CEILING) -> WobLimit:
+            bit_depth=None, ceiling=WOB_CEILING, search=None, seed=None) -> WobLimit:
     """The largest WOB (N) of ``case`` as given (an on-bottom operation): the smallest WOB
     at which ``criterion`` (default the case's ``limits.criterion``, else ``helical``) or
     the hookload floor ``min_hookload`` (N, default the case's, else 0) breaks, bracketed to
-    ``tol`` (N) by :func:`first_break` on :func:`aotdrag.model.run`."""
+    ``tol`` (N) by :func:`first_break` on :func:`aotdrag.model.run`.
+
+    The runs: WOB 0 first (met there: the limit is 0); then each next WOB where the
+    frozen-friction T&D of the latest run (its μ̄(x) held, :class:`_Search`) predicts the
+    break, half a tolerance past it, so that a good prediction closes the bracket in two
+    more runs; where the prediction fails, false position and bisection
+    (:func:`first_break`), and doubling from ``seed`` (N, e.g. the limit without the AOTs)
+    or the case's WOB while no run breaks. Every decision is on model runs; the
+    prediction only places them. ``search``: a :class:`_Search` to share (its runs)."""
     if not case.operation.on_bottom:
         raise InputError("the largest WOB needs an on-bottom operation (slide or "
                          "drill_rotating)", "operation.mode")
     criterion, min_hookload = _settings(case, criterion, min_hookload)
-    run = _runner(case, bit_depth)
-    margin, parts = _margin_fn(run, criterion, min_hookload, efficiency, tol)
+    run = _Search(case, bit_depth) if search is None else search
+    full, parts = _margin_fn(run, criterion, min_hookload, efficiency, tol)
+    predict = _predictor(run, criterion, min_hookload, efficiency, tol)
     has_aot = case.has_active_aot
 
+    def margin(w):
+        m = full(w)
+        run.margins[round(float(w), 6)] = m
+        return m
+
     def done(lo, hi, n_msg):
+        nc = run.not_converged()
         if hi is None:
             return WobLimit(criterion, None, None, None, None, tol, len(run.cache), has_aot,
-                            n_msg)
+                            n_msg, not_converged=bool(nc), not_converged_wob_N=nc)
         m, md, _ = parts(hi)
         by = criterion if m >= 0 else "hookload"
         if by == "hookload":
@@ -295,47 +444,125 @@ def max_wob(case, criterion=None, min_hookload=None, tol=WOB_TOL, efficiency=EFF
         text = (f"{by} limit at WOB {hi / 1e3:,.2f} kN{where} (bracket {lo / 1e3:,.2f}–"
                 f"{hi / 1e3:,.2f} kN, tolerance {tol / 1e3:g} kN)") if lo is not None else \
             f"{by} limit met already at WOB 0{where}"
+        ends = [res] + ([] if lo is None else [run(lo)])
+        unconverged = any(r.not_converged for r in ends)
+        if unconverged:
+            text += "; a solve at the bracket did not converge (not a lock-up)"
         return WobLimit(criterion, by, float(hi), md, None if lo is None else (float(lo),
                                                                               float(hi)),
-                        tol, len(run.cache), has_aot, text, res)
+                        tol, len(run.cache), has_aot, text, res, bool(res.locked_up),
+                        unconverged, nc)
 
     m0 = margin(0.0)
     if m0 >= 0:
         return done(None, 0.0, "")
     lo, m_lo = 0.0, m0
-    hi = max(2.0 * case.operation.wob, 50e3)
+    step = max(2.0 * case.operation.wob, 50e3) if seed is None or not seed > 0 else \
+        float(seed)
     while True:
-        hi = min(hi, ceiling)
+        r = predict(lo, ceiling)
+        hi = _aim(r, lo, ceiling, tol) if r is not None else (
+            step if lo == 0.0 else 2.0 * lo)
+        hi = min(max(hi, lo + tol), ceiling)
         m_hi = margin(hi)
         if m_hi >= 0:
             break
         if hi >= ceiling:
             return done(None, None, f"{criterion} not met up to WOB {ceiling / 1e3:,.0f} kN")
-        lo, m_lo, hi = hi, m_hi, 2.0 * hi
-    lo, hi, _, _, _ = first_break(margin, lo, hi, tol, m_lo, m_hi)
+        lo, m_lo = hi, m_hi
+    lo, hi, _, _, _ = first_break(margin, lo, hi, tol, m_lo, m_hi, predict=predict)
     return done(lo, hi, "")
 
 
-def weight_transfer(case, wobs, bit_depth=None) -> WeightTransfer:
-    """Surface hookload (N) at each WOB of ``wobs`` (N), with the case's AOTs and without
-    (one :func:`aotdrag.model.run` per WOB gives both)."""
+def weight_transfer(case, wobs, bit_depth=None, tol=WOB_TOL, search=None) -> WeightTransfer:
+    """Surface hookload (N) at each WOB of ``wobs`` (N, increasing), with the case's AOTs
+    and without.
+
+    Without the AOTs every value is the T&D at that WOB. With them: a model run
+    (:func:`aotdrag.model.run`, through the sweep path) at the first, the middle and the
+    last WOB; between two model runs, the static T&D with their friction μ̄(x) interpolated
+    linearly in WOB (the frozen-friction T&D, :class:`_Search`). Each interval between
+    runs is checked by a run at its middle WOB: where the interpolated hookload is more
+    than :data:`WT_ACCEPT` ``tol`` (N) from the run, both halves are refined the same way,
+    down to a run at every WOB. ``model_run`` says which values are runs. ``search``: a :class:`_Search`
+    at the same depth to share runs with (a limit's search: its runs are nodes too)."""
     wobs = np.asarray(wobs, dtype=float)
-    with_aot, without = [], []
-    cont = Continuation(case)
-    op0 = case.operation if bit_depth is None else dataclasses.replace(
-        case.operation, bit_depth=float(bit_depth))
-    for w in wobs:
-        r = cont.run(dataclasses.replace(op0, wob=float(w)))
-        with_aot.append(r.hookload)
-        without.append(r.base.hookload)
-    return WeightTransfer(wobs, np.array(with_aot), np.array(without))
+    s = _Search(case, bit_depth) if search is None else search
+    n = len(wobs)
+    if n == 0:
+        return WeightTransfer(wobs, wobs.copy(), wobs.copy(), np.zeros(0, bool), tol)
+    is_run = np.zeros(n, bool)
+    hook = np.full(n, np.nan)
+    base = np.full(n, np.nan)
+
+    def full(j):
+        r = s(wobs[j])
+        is_run[j] = True
+        hook[j], base[j] = r.hookload, r.base.hookload
+        return r
+
+    ends = [full(0), full(n - 1)]
+    if n <= 2 or any(r.with_aot is None for r in ends):
+        for j in range(n):     # no AOT model (none active, pumps off): every run is cheap
+            if not is_run[j]:
+                full(j)
+        return WeightTransfer(wobs, hook, base, is_run, tol)
+    lo_w, hi_w = float(wobs.min()), float(wobs.max())
+
+    def reduced(w):
+        """The frozen-friction T&D at ``w`` between the nearest runs (any of the search's
+        at this depth with an AOT result) below and above it."""
+        nodes = sorted((k, r) for k, r in s.cache.items()
+                       if r.with_aot is not None and lo_w - 1e-6 <= k <= hi_w + 1e-6)
+        below = [x for x in nodes if x[0] <= w]
+        above = [x for x in nodes if x[0] >= w]
+        (wa, ra), (wb, rb) = below[-1], above[0]
+        f = 0.0 if wb == wa else (w - wa) / (wb - wa)
+        ta, tb = ra.with_aot, rb.with_aot
+        mu_ax = (1 - f) * ta.mu_axial + f * tb.mu_axial
+        mu_t = (1 - f) * ta.mu_tangential + f * tb.mu_tangential
+        from ..model import static_tnd
+        from ..tnd.stiff import ConvergenceError
+        op = s.op(w)
+        try:
+            h = static_tnd(case, ra.mesh, op, mu_ax, mu_t).hookload
+            b = static_tnd(case, ra.mesh, op).hookload
+        except ConvergenceError:
+            return math.nan, math.nan
+        return h, b
+
+    stack, accepted = [(0, n - 1, True)], []
+    while stack:
+        i, k, top = stack.pop()
+        if k - i < 2:
+            continue
+        j = (i + k) // 2
+        guess = reduced(wobs[j])[0]
+        full(j)
+        # the whole curve is never taken from one check: each half is checked too; a
+        # check passes within a quarter of the tolerance, so that the values between
+        # the finer runs, not checked, are within the tolerance where the curve is
+        # smooth (halving an interval quarters a linear interpolant's error)
+        if top or not abs(guess - hook[j]) <= WT_ACCEPT * tol:
+            stack += [(i, j, False), (j, k, False)]
+        else:
+            accepted.append((i, k))
+    for j in range(n):
+        if not is_run[j]:
+            hook[j], base[j] = reduced(wobs[j])
+            if not np.isfinite(hook[j]):
+                full(j)
+    return WeightTransfer(wobs, hook, base, is_run, tol)
 
 
-def _delivers(case, wob, criterion, min_hookload, efficiency, tol):
-    """margin(bit depth) ≥ 0 where ``wob`` cannot be delivered at that bit depth."""
+def _delivers(case, wob, criterion, min_hookload, efficiency, tol, cont=None):
+    """margin(bit depth) ≥ 0 where ``wob`` cannot be delivered at that bit depth (each depth
+    through one shared Continuation: warm-started from the nearest depth solved)."""
+    cont = Continuation(case) if cont is None else cont
+
     def margin(depth):
-        run = _runner(case, depth)
-        m, _ = _margin_fn(run, criterion, min_hookload, efficiency, tol)
+        m, _ = _margin_fn(_Search(case, depth, cont), criterion, min_hookload, efficiency,
+                          tol)
         return m(wob)
     return margin
 
@@ -346,7 +573,8 @@ def reach(case, wob=None, criterion=None, min_hookload=None, tol=DEPTH_TOL,
     delivered without the criterion breaking, with the AOTs and without. The hole is
     scanned at ``n_scan`` depths from the shallowest the BHA allows to TD; the deepest
     scanned depth that delivers is bracketed against the next one (which does not) to
-    ``tol`` (m). Between scan depths the limit is taken as monotone."""
+    ``tol`` (m). Between scan depths the limit is taken as monotone. All the depths of one
+    string run through one Continuation (each warm-started from the nearest depth)."""
     criterion, min_hookload = _settings(case, criterion, min_hookload)
     wob = float(case.operation.wob if wob is None else wob)
     td = float(case.wellbore.depth)
@@ -372,14 +600,18 @@ def reach(case, wob=None, criterion=None, min_hookload=None, tol=DEPTH_TOL,
 
 def limit_profile(case, depths, criterion=None, min_hookload=None, tol=WOB_TOL,
                   efficiency=EFFICIENCY) -> LimitProfile:
-    """The largest WOB (N) at each bit depth of ``depths`` (m), with and without AOTs."""
+    """The largest WOB (N) at each bit depth of ``depths`` (m), with and without AOTs (one
+    Continuation per string over all the depths)."""
     depths = np.asarray(depths, dtype=float)
     crit, _ = _settings(case, criterion, min_hookload)
+    strings = (case, case.without_aots())
+    conts = [Continuation(c) for c in strings]
     rows = []
     for d in depths:
         pair = []
-        for c in (case, case.without_aots()):
-            lim = max_wob(c, criterion, min_hookload, tol, efficiency, bit_depth=float(d))
+        for c, cont in zip(strings, conts):
+            lim = max_wob(c, criterion, min_hookload, tol, efficiency, bit_depth=float(d),
+                          search=_Search(c, float(d), cont))
             pair.append(math.nan if lim.wob_N is None else lim.wob_N)
         rows.append(pair)
     arr = np.array(rows, dtype=float).reshape(-1, 2)
@@ -390,17 +622,25 @@ def limits(case, mode=None, criterion=None, min_hookload=None, tol=WOB_TOL, n_tr
            reach_wob=None, profile_depths=None, efficiency=EFFICIENCY) -> LimitsResult:
     """Everything ``aotdrag limits`` reports for ``case`` in drilling ``mode`` (default the
     case's, or slide): the largest WOB with and without the AOTs, the weight-transfer curve
-    from 0 to the larger of the two limits (``n_transfer`` points), optionally the reach at
-    ``reach_wob`` (N) and the limit against bit depth at ``profile_depths`` (m)."""
+    from 0 to the larger of the two limits (``n_transfer`` points; :func:`weight_transfer`,
+    to ``tol`` in hookload), optionally the reach at ``reach_wob`` (N) and the limit
+    against bit depth at ``profile_depths`` (m).
+
+    The string without the AOTs goes first (no AOT model: cheap), and its limit seeds the
+    search with them; the search with the AOTs and the weight-transfer curve share one
+    Continuation and their runs (WOB 0 and the limit are runs of both)."""
     c = drilling_case(case, mode)
     crit, _ = _settings(c, criterion, min_hookload)
-    with_aot = max_wob(c, crit, min_hookload, tol, efficiency)
     without = max_wob(c.without_aots(), crit, min_hookload, tol, efficiency) \
-        if c.has_active_aot else with_aot
+        if c.has_active_aot else None
+    search = _Search(c)
+    with_aot = max_wob(c, crit, min_hookload, tol, efficiency, search=search,
+                       seed=None if without is None else without.wob_N)
+    without = with_aot if without is None else without
     top = max(x.wob_N or 0.0 for x in (with_aot, without))
     if top <= 0:
         top = max(c.operation.wob, 10e3)
-    transfer = weight_transfer(c, np.linspace(0.0, top, n_transfer))
+    transfer = weight_transfer(c, np.linspace(0.0, top, n_transfer), tol=tol, search=search)
     rch = None if reach_wob is None else reach(c, reach_wob, crit, min_hookload,
                                                efficiency=efficiency)
     prof = None if profile_depths is None else limit_profile(c, profile_depths, crit,
