@@ -1,102 +1,144 @@
-"""The largest WOB: the bracketing root finder against plain bisection and a WOB grid.
+"""``limits`` with the default AOT model: the issue's baseline (e56e44a) against this
+checkout, side by side in one run, on the issue's 6.5 km lateral and three family wells.
 
-Each method finds the first WOB at which the criterion breaks on the same generated
-laterals (tests/test_limits_wells.py, soft string, agitator on), to the same tolerance
-(100 N): the Illinois false-position bracket of :func:`aotdrag.analysis.limits.first_break`,
-plain bisection on the same bracket, and a grid scan at the tolerance step from 0 (what
-"reading a limit off a grid" costs at the same accuracy). Runs (model.run calls) and time
-are counted side by side in one process; the answers must agree within the tolerance.
+Each side runs in its own interpreter (the baseline's venv imports the baseline's aotdrag;
+this one imports this checkout's): ``limits(case)`` as ``aotdrag limits --json`` computes
+it without the reach, and with the reach at the case's WOB (what the CLI adds by default).
+The two interpreters alternate, case by case, so that a change of the machine's load
+falls on both; wall and CPU time (``time.process_time``) per case, the model runs
+counted (``model.run`` calls), and the answers side by side (largest WOB with and
+without the AOT). The kernels are compiled and the mesh cached before timing.
 
-    .venv/bin/python benchmarks/bench_limits.py [--cases N]   (default 4; ~3 min: the grid)
+    .venv/bin/python benchmarks/bench_limits.py [--base /work/wt/base/.venv/bin/python]
+        [--wells lateral,0,2,3] [--no-reach] [--json]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import subprocess
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-
-from test_limits_wells import family, lateral
-
-from aotdrag.analysis import limits as L
-
-TOL = 100.0
+HERE = Path(__file__).resolve()
+TESTS = HERE.parents[1] / "tests"
+BASE = "/work/wt/base/.venv/bin/python"
 
 
-def bisection(margin, lo, hi, tol, m_lo, m_hi):
-    n = 0
-    while hi - lo > tol:
-        x = 0.5 * (lo + hi)
-        m, n = margin(x), n + 1
-        if m >= 0:
-            hi = x
-        else:
-            lo = x
-    return lo, hi, n
+def load(well):
+    """The case of ``well``: ``lateral`` (the issue's, default AOT model) or a family
+    well's index (tests/well_family.py)."""
+    sys.path.insert(0, str(TESTS))
+    import aotdrag
+    if well == "lateral":
+        from test_limits_wells import lateral_text
+        return aotdrag.load_case(lateral_text(aot_model="harmonic"))
+    from well_family import family
+    return aotdrag.load_case(family(6)[int(well)][1])
 
 
-def bracket(case, criterion):
-    """The common starting bracket and the margin function (as max_wob builds them)."""
-    run = L._runner(case)
-    margin, _ = L._margin_fn(run, criterion, 0.0, L.EFFICIENCY, TOL)
-    lo, hi = 0.0, max(2.0 * case.operation.wob, 50e3)
-    m_lo = margin(lo)
-    if m_lo >= 0:
-        return None
-    while (m_hi := margin(hi)) < 0:
-        lo, m_lo, hi = hi, m_hi, 2 * hi
-    return margin, lo, hi, m_lo, m_hi
+def counted(fn):
+    """(fn(), wall s, CPU s, model runs)."""
+    import functools
+
+    from aotdrag import model
+    n = [0]
+    orig = model.run
+
+    @functools.wraps(orig)
+    def run(*a, **k):
+        n[0] += 1
+        return orig(*a, **k)
+    model.run = run
+    try:
+        t, c = time.perf_counter(), time.process_time()
+        out = fn()
+        return out, time.perf_counter() - t, time.process_time() - c, n[0]
+    finally:
+        model.run = orig
 
 
-def main(n_cases=4):
-    cases = family(n_cases)
+def worker(well, what, reach):
+    """One timing in this interpreter: JSON on stdout."""
+    from aotdrag import model
+    case = load(well)
+    model.run(case)                        # kernels compiled, mesh cached
+    if what == "limits":
+        from aotdrag.analysis import limits as L
+        c = L.drilling_case(case)
+        rw = c.operation.wob if reach else None
+        res, wall, cpu, n = counted(lambda: L.limits(c, reach_wob=rw))
+        answer = {"max_wob_N": res.with_aot.wob_N, "max_wob_without_aot_N":
+                  res.without_aot.wob_N, "reach_m": None if res.reach is None
+                  else res.reach.depth_m,
+                  "transfer_N": [float(x) for x in res.weight_transfer.hookload_N]}
+    else:
+        from aotdrag.analysis.optimize import optimize_position
+        res, wall, cpu, n = counted(lambda: optimize_position(case))
+        answer = {"best_position_m": None if res.best is None else res.best["position_m"],
+                  "best_objective": None if res.best is None else res.best["objective"]}
+    print(json.dumps({"wall_s": wall, "cpu_s": cpu, "runs": n, **answer}))
+
+
+def side_by_side(what, wells, reach=False, base=BASE, rounds=1):
+    """Rows per well: baseline and this checkout, alternating interpreters."""
     rows = []
-    t_ill = t_bis = t_grid = 0.0
-    n_ill = n_bis = n_grid = 0
-    for kw in cases:
-        case = lateral(**kw)
-        for criterion in ("helical", "hookload"):
-            b = bracket(case, criterion)
-            if b is None:
-                continue
-            margin, lo, hi, m_lo, m_hi = b
-            t = time.perf_counter()
-            _, hi1, _, _, n1 = L.first_break(margin, lo, hi, TOL, m_lo, m_hi)
-            t_ill += time.perf_counter() - t
-            b = bracket(case, criterion)   # fresh memo: no shared runs
-            margin, lo, hi, m_lo, m_hi = b
-            t = time.perf_counter()
-            _, hi2, n2 = bisection(margin, lo, hi, TOL, m_lo, m_hi)
-            t_bis += time.perf_counter() - t
-            b = bracket(case, criterion)
-            margin = b[0]
-            t = time.perf_counter()
-            grid = np.arange(0.0, hi1 + TOL, TOL)
-            n3 = 0
-            for w in grid:
-                n3 += 1
-                if margin(w) >= 0:
-                    break
-            t_grid += time.perf_counter() - t
-            assert abs(hi1 - hi2) <= TOL + 1e-6 and abs(w - hi1) <= TOL + 1e-6
-            n_ill, n_bis, n_grid = n_ill + n1, n_bis + n2, n_grid + n3
-            rows.append((kw["total_md"], kw["hole"], criterion, hi1 / 1e3, n1, n2, n3))
-    print(f"{'MD':>6} {'hole':>6} {'criterion':>9} {'WOB kN':>8} {'Illinois':>8} "
-          f"{'bisect':>6} {'grid':>6}")
+    for well in wells:
+        got = {}
+        for _ in range(rounds):
+            for side, py in (("base", base), ("this", sys.executable)):
+                cmd = [py, str(HERE), "--worker", what, well] + (["--reach"] if reach else [])
+                out = subprocess.run(cmd, capture_output=True, text=True, check=True)
+                d = json.loads(out.stdout.strip().splitlines()[-1])
+                best = got.get(side)
+                if best is None or d["cpu_s"] < best["cpu_s"]:
+                    got[side] = d
+        rows.append({"well": well, **{f"{k}_{s}": v for s in got for k, v in got[s].items()
+                                      if not isinstance(v, list)},
+                     "ratio_wall": got["base"]["wall_s"] / got["this"]["wall_s"],
+                     "ratio_cpu": got["base"]["cpu_s"] / got["this"]["cpu_s"],
+                     "max_abs_transfer_diff_N": max((abs(a - b) for a, b in zip(
+                         got["base"].get("transfer_N", []), got["this"].get("transfer_N",
+                                                                             []))),
+                         default=None)})
+    return rows
+
+
+def show(rows, title):
+    print(title)
+    keys = [k for k in rows[0] if k != "well"]
+    print("well      " + " ".join(f"{k:>22}" for k in keys))
     for r in rows:
-        print(f"{r[0]:6.0f} {r[1]:>6} {r[2]:>9} {r[3]:8.2f} {r[4]:8d} {r[5]:6d} {r[6]:6d}")
-    print(f"\ntotal runs  Illinois {n_ill}, bisection {n_bis}, grid {n_grid}")
-    print(f"total time  Illinois {t_ill:.2f} s, bisection {t_bis:.2f} s, grid {t_grid:.2f} s")
-    print(f"ratios      bisection / Illinois {t_bis / t_ill:.1f}x, "
-          f"grid / Illinois {t_grid / t_ill:.0f}x")
+        print(f"{r['well']:<9} " + " ".join(
+            f"{r[k]:>22.4g}" if isinstance(r[k], float) else f"{str(r[k]):>22}"
+            for k in keys))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--worker", nargs=2, metavar=("WHAT", "WELL"))
+    ap.add_argument("--reach", action="store_true")
+    ap.add_argument("--no-reach", action="store_true")
+    ap.add_argument("--base", default=BASE)
+    ap.add_argument("--wells", default="lateral,0,2,3")
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    if a.worker:
+        worker(a.worker[1], a.worker[0], a.reach)
+        return
+    wells = a.wells.split(",")
+    out = {"limits": side_by_side("limits", wells, False, a.base, a.rounds)}
+    if not a.no_reach:
+        out["limits_reach"] = side_by_side("limits", wells, True, a.base, a.rounds)
+    if a.json:
+        print(json.dumps(out, default=float))
+        return
+    for k, rows in out.items():
+        show(rows, k)
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--cases", type=int, default=4)
-    main(ap.parse_args().cases)
+    main()

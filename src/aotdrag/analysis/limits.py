@@ -52,12 +52,13 @@ def _aim(r, lo, hi, tol):
     one tolerance from an end less than a tolerance from ``r`` (the bracket closes there
     if the prediction holds), else half a tolerance past ``r`` (so that the next
     prediction, from the other side, closes it)."""
+    step = tol * (1.0 - 1e-6)      # a hair inside: hi − lo ≤ tol despite rounding
     if hi - r < tol and hi - r <= r - lo:
-        return hi - tol
+        return hi - step
     if r - lo < tol:
-        return lo + tol
+        return lo + step
     if hi - r < tol:
-        return hi - tol
+        return hi - step
     return r + 0.5 * tol
 
 

@@ -51,8 +51,11 @@ import numpy as np
 import pandas as pd
 
 from .. import model
-from ..drillstring import remove_tool
+from ..aot.models.coupling import COUPLED_TOL
+from ..drillstring import remove_tool, tool_position
 from ..errors import InputError
+from ..sweep import Continuation
+from .limits import WOB_TOL, _Search
 from .placement import (  # noqa: F401  (the optimiser's public names)
     SHOCK_SPACING,
     SURFACE_CLEARANCE,
@@ -71,10 +74,14 @@ from .placement import (  # noqa: F401  (the optimiser's public names)
 )
 
 OBJECTIVES = {"wob": "max", "buckled_length": "min", "hookload": "max", "max_wob": "max"}
+OBJ_SIGN = {"max": 1.0, "min": -1.0}
 #: AOT model of the pre-screen: the paper's (Eq. 5-11).
 SCREEN_MODEL = "averaged"
-#: Candidates re-run with the case's AOT model after the screen.
+#: Candidates re-run with the case's AOT model after the screen, at a time.
 RERUN = 5
+#: WOB tolerance (N) of the screen's roots: the screen only ranks, and what it misses
+#: by is in the corrections measured on the candidates re-run (:func:`_undecided`).
+SCREEN_XTOL = 2e3
 
 
 def explain(frame, best, objective, sense, constraints=None, range_m=None) -> str:
@@ -139,21 +146,122 @@ def explain(frame, best, objective, sense, constraints=None, range_m=None) -> st
 
 # --- objectives ----------------------------------------------------------------------------
 
-def wob_at_hookload(case, target, wob_max=None, xtol=1.0, bit_depth=None):
-    """WOB (N) at which ``case`` (slide) has hookload ``target`` (N), by
-    :func:`scipy.optimize.brentq` on hookload(WOB) − target; hookload falls as WOB grows.
-    Returns (wob, result at that WOB, number of runs); wob is NaN if even WOB = 0 gives a
-    hookload below the target, or if ``wob_max`` (default: the buoyed weight of the
-    string, 10⁷ N at most) does not bring it down to the target."""
+class _Neighbours(Continuation):
+    """The sweep path's :class:`~aotdrag.sweep.Continuation` with the optimiser's
+    neighbours: every candidate has the same bit depth, so a run is warm-started from the
+    nearest candidate solved in (tool position, force, frequency) — ``at``, set before each
+    run, scaled by ``scale`` — then in WOB (the AOT model's warm start follows the tool to
+    its new place, :mod:`aotdrag.aot.models.harmonic`), if within ``reach`` (scaled; default
+    0: the same candidate only, its WOB iterations), else cold."""
+
+    #: Starts kept (each holds arrays of the mesh's size).
+    KEPT = 64
+
+    def __init__(self, case, scale=(100.0,), reach=0.0):
+        super().__init__(case)
+        self.reach = float(reach)
+        self.at: tuple | None = None
+        self.scale = tuple(float(x) for x in scale)
+        self.solved: list = []     # (at, wob, warm start)
+
+    def _distance(self, at):
+        return sum(abs(x - y) / s for x, y, s in zip(at, self.at, self.scale))
+
+    def _nearest(self, factor, op):
+        if self.at is None or not self.solved:
+            return super()._nearest(factor, op)
+        best = min(self.solved, key=lambda e: (self._distance(e[0]), abs(e[1] - op.wob)))
+        d = self._distance(best[0])
+        # another candidate's start only within ``reach`` (default 0: none) and at a WOB
+        # within WARM_WOB: the objective is not smooth in the position (the tool's
+        # waves); a start from the next candidate at the same WOB cost the AOT model 240
+        # Newton steps where a cold run took about 30 (benchmarks/README.md)
+        near = d == 0 or (d <= self.reach + 1e-9
+                          and abs(best[1] - op.wob) <= WARM_WOB * max(op.wob, 1e3))
+        return best[2] if near else None
+
+    def nearest_wob(self, default):
+        """The WOB of the nearest candidate solved (a first guess), else ``default``."""
+        if self.at is None or not self.solved:
+            return default
+        near = min(self._distance(e[0]) for e in self.solved)
+        return [e[1] for e in self.solved if self._distance(e[0]) == near][-1]
+
+    def run(self, operation=None, friction_factor=None, *, bit_depth=None, case=None):
+        res = super().run(operation, friction_factor, bit_depth=bit_depth, case=case)
+        ws = getattr(res, "warm_start", None)
+        if self.warm and ws is not None and self.at is not None:
+            op = res.operation or res.case.operation
+            self.solved.append((self.at, float(op.wob), ws))
+            if len(self.solved) > self.KEPT:
+                del self.solved[0]
+        return res
+
+
+#: A start from another candidate only within this fraction of the WOB.
+WARM_WOB = 0.1
+#: Most steps of the frozen-friction Newton of :func:`wob_at_hookload` before it falls
+#: back to bracketing.
+NEWTON_STEPS = 6
+
+
+def _frozen_root(search, near, other, target, lo, hi, xtol):
+    """The WOB in [lo, hi] at which the frozen-friction T&D (μ̄ through the runs ``near``
+    and ``other``, :meth:`aotdrag.analysis.limits._Search.frozen`) has hookload ``target``
+    (N); None when it does not cross it there."""
+    from scipy.optimize import brentq
+    cache = {}
+
+    def f(w):
+        key = float(w)
+        if key not in cache:
+            fr = search.frozen(w, near, other)
+            hook = math.nan if fr is None else fr.tnd.hookload
+            cache[key] = hook - target if math.isfinite(hook) else -abs(target) - 1e6
+        return cache[key]
+    w0 = float((near.operation or near.case.operation).wob)
+    f0 = f(w0)
+    shift = (near.hookload - target) - f0 if math.isfinite(near.hookload) else 0.0
+
+    def g(w):
+        return f(w) + shift
+    g0 = f0 + shift
+    if g0 == 0:
+        return w0
+    # hookload falls about 1 N per N of WOB: step by the miss, doubling until it crosses
+    a, ga, step = w0, g0, max(abs(g0), 10.0 * xtol)
+    for _ in range(40):
+        b = min(max(a + (step if ga > 0 else -step), lo), hi)
+        gb = g(b)
+        if (gb <= 0 < ga) or (ga <= 0 < gb):
+            x, y = (a, b) if a < b else (b, a)
+            return float(brentq(g, x, y, xtol=0.05 * xtol, rtol=1e-12))
+        if b in (lo, hi):
+            return None
+        a, ga, step = b, gb, 2.0 * step
+    return None
+
+
+def wob_at_hookload(case, target, wob_max=None, xtol=WOB_TOL, bit_depth=None, cont=None,
+                    guess=None, search=None):
+    """WOB (N) at which ``case`` (slide) has hookload ``target`` (N); hookload falls as WOB
+    grows. Returns (wob, result at that WOB, number of runs); wob is NaN if even WOB = 0
+    gives a hookload below the target, or if ``wob_max`` (default: the buoyed weight of the
+    string, 10⁷ N at most) does not bring it down to the target.
+
+    Newton on model runs with the frozen-friction T&D as the model between them: from
+    ``guess`` (default the case's WOB), each next WOB is where the T&D with μ̄(x) of the
+    latest runs (a secant in WOB) has the target hookload; the WOB is accepted when that
+    step is at most ``xtol``/2 (N). Where it fails (no solution, no crossing), bracketing
+    and :func:`scipy.optimize.brentq` on hookload(WOB) − target to ``xtol``. The runs go
+    through ``cont`` (a :class:`~aotdrag.sweep.Continuation`, warm-started) when given
+    (or the runs of ``search``, a :class:`~aotdrag.analysis.limits._Search` of ``case``)."""
     from scipy.optimize import brentq
 
-    runs = {}
+    s = _Search(case, bit_depth, cont) if search is None else search
 
     def run(w):
-        key = float(w)
-        if key not in runs:
-            runs[key] = model.run(case.replace(operation={"wob": key}), bit_depth=bit_depth)
-        return runs[key]
+        return s(float(w))
 
     def h(w):
         hook = run(w).hookload
@@ -161,12 +269,25 @@ def wob_at_hookload(case, target, wob_max=None, xtol=1.0, bit_depth=None):
         return hook - target if math.isfinite(hook) else -abs(target) - 1e6
 
     w0 = float(case.operation.wob)
+    if wob_max is None:
+        mesh = run(w0 if guess is None else guess).mesh
+        wob_max = min(1e7, float(np.sum(mesh.weight * mesh.h)) + abs(target) + 1e5)
+    w, prev = float(w0 if guess is None else min(max(guess, 0.0), wob_max)), None
+    for _ in range(NEWTON_STEPS):
+        r = run(w)
+        if not math.isfinite(r.hookload):
+            break
+        if r.hookload == target:
+            return w, r, len(s.cache)
+        p = _frozen_root(s, r, prev, target, 0.0, wob_max, xtol)
+        if p is None:
+            break
+        if abs(p - w) <= 0.5 * xtol:
+            return w, r, len(s.cache)
+        prev, w = r, p
     h0 = h(w0)
     if h0 == 0.0:
-        return w0, run(w0), len(runs)
-    if wob_max is None:
-        mesh = run(w0).mesh
-        wob_max = min(1e7, float(np.sum(mesh.weight * mesh.h)) + abs(target) + 1e5)
+        return w0, run(w0), len(s.cache)
     # Hookload changes by about −1 N per N of WOB on a straight string, less with
     # curvature (capstan): a first step of twice the miss brackets the root in most cases.
     if h0 > 0:
@@ -178,7 +299,7 @@ def wob_at_hookload(case, target, wob_max=None, xtol=1.0, bit_depth=None):
             if hhi <= 0:
                 break
             if hi >= wob_max:
-                return math.nan, run(hi), len(runs)
+                return math.nan, run(hi), len(s.cache)
             lo, hlo = hi, hhi
             hi = lo + 2.0 * (hi - w0)
     else:
@@ -189,15 +310,15 @@ def wob_at_hookload(case, target, wob_max=None, xtol=1.0, bit_depth=None):
             if hlo >= 0:
                 break
             if lo == 0.0:
-                return math.nan, run(0.0), len(runs)
+                return math.nan, run(0.0), len(s.cache)
             hi, hhi = lo, hlo
             lo = max(0.0, lo - 2.0 * (w0 - lo))
     if hlo == 0:
-        return lo, run(lo), len(runs)
+        return lo, run(lo), len(s.cache)
     if hhi == 0:
-        return hi, run(hi), len(runs)
+        return hi, run(hi), len(s.cache)
     w = brentq(h, lo, hi, xtol=xtol, rtol=1e-10)
-    return float(w), run(w), len(runs)
+    return float(w), run(w), len(s.cache)
 
 
 def screen_case(case):
@@ -213,28 +334,40 @@ def criterion_of(case) -> str:
     return lim.criterion if lim is not None else "helical"
 
 
-def _evaluate(case, objective, target, bit_depth, codes=None):
+def _evaluate(case, objective, target, bit_depth, codes=None, cont=None, guess=None,
+              xtol=WOB_TOL):
     """(objective value, result, runs, reasons it is infeasible) for one placed case; the
     result is the one feasibility is judged on (for ``max_wob``: the last WOB below the
-    limit)."""
+    limit). The runs go through ``cont`` (warm-started) when given; ``guess``: a first
+    WOB for the ``wob`` objective's root (a neighbour's)."""
     criterion = criterion_of(case)
     if objective == "wob":
-        w, res, n = wob_at_hookload(case, target, bit_depth=bit_depth)
+        w, res, n = wob_at_hookload(case, target, bit_depth=bit_depth, cont=cont, guess=guess,
+                                    xtol=xtol)
         if not math.isfinite(w):
             miss = f"the target hookload {target / 1e3:,.1f} kN is not reached at any WOB"
             return w, res, n, [miss]
         return w, res, n, limit_reasons(res, criterion, codes)
+    search = _Search(case, bit_depth, cont)
     if objective == "max_wob":
         from .limits import max_wob
-        lim = max_wob(case, bit_depth=bit_depth)
+        lim = max_wob(case, bit_depth=bit_depth, search=search)
         if lim.wob_N is None or lim.bracket_N is None:
-            res = lim.result or model.run(case, bit_depth=bit_depth)
-            return math.nan, res, lim.runs + 1, [f"max_wob: {lim.message}"]
-        res = model.run(case.replace(operation={"wob": lim.bracket_N[0]}), bit_depth=bit_depth)
-        return lim.wob_N, res, lim.runs + 1, limit_reasons(res, criterion, codes)
-    res = model.run(case, bit_depth=bit_depth)
+            res = lim.result or search(case.operation.wob)
+            return math.nan, res, len(search.cache), [f"max_wob: {lim.message}"]
+        res = search(lim.bracket_N[0])
+        return lim.wob_N, res, len(search.cache), limit_reasons(res, criterion, codes)
+    res = search(case.operation.wob)
     value = res.hookload if objective == "hookload" else res.tnd.buckled_length
     return value, res, 1, limit_reasons(res, criterion, codes)
+
+
+def check_tolerance(gain: float) -> float:
+    """How far (N) a cold re-run's hookload may be from the search's warm-started one:
+    twice the coupling's tolerance (:data:`~aotdrag.aot.models.coupling.COUPLED_TOL` of the
+    gain, the hookload with minus without the AOT; each run is within one of the fixed
+    point), at least 1 N."""
+    return max(2.0 * COUPLED_TOL * abs(gain), 1.0)
 
 
 @dataclass
@@ -334,7 +467,15 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
     with the paper's model and how many of the best are re-run with the case's.
     ``progress(k, total)`` after each run of a candidate. ``limits``: the warning codes
     that make a candidate infeasible (default :func:`limit_codes` of the case's
-    criterion; ``()`` to study the objective alone).
+    criterion; ``()`` to study the objective alone). With the screen, candidates are
+    re-run with the case's model best first, ``rerun`` at a time, until the screen rules
+    out every other one (:func:`_undecided`): the optimum is the one an exhaustive search
+    with the case's model finds, unless the two models differ on a candidate not re-run
+    by more than on every one re-run. All runs with the case's model go through one
+    Continuation (each WOB of a candidate warm-started from the candidate's last; another
+    candidate's start cost more than a cold one, :class:`_Neighbours`); the best is run
+    once more cold (``check``: the same hookload
+    within :func:`check_tolerance`).
 
     Returns :class:`Optimum`; ``frame`` has the :data:`CANDIDATE_COLUMNS` and
     compressed_length_m, aot_length_m, regime, zone_top_m, zone_bottom_m,
@@ -365,16 +506,27 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
         raise InputError("forces must be >= 0 and frequencies > 0", "forces")
     lo, hi = free_range(case, k, bit_depth)
     runs = 0
-    given = model.run(case, bit_depth=bit_depth)
+    # one Continuation for every run with the case's model: each candidate warm-started
+    # from the nearest one solved (position, force, frequency), its WOB root from there
+    step = float(np.median(np.diff(positions))) if len(positions) > 1 else 100.0
+    cont = _Neighbours(case, (max(step, 1e-3),) * (2 if positions2 is not None else 1)
+                       + (max(spec.force, 1.0), max(spec.frequency, 1e-3)))
+    own = tool_position(case.string, k)
+    cont.at = ((own, own + case.string.components[k].length) if positions2 is not None
+               else (own,)) + (spec.force, spec.frequency)
+    given_search = _Search(case, bit_depth, cont)
+    given = given_search(case.operation.wob)
     target = None
     if objective == "wob":
         target = float(given.hookload if hookload is None else hookload)
-        as_given, _, n_a = wob_at_hookload(case, target, bit_depth=bit_depth)
+        as_given, _, n_a = wob_at_hookload(case, target, bit_depth=bit_depth,
+                                           search=given_search)
         baseline, _, n_b = wob_at_hookload(case.without_aots(), target, bit_depth=bit_depth)
-        runs += n_a + n_b + 1
+        runs += n_a + n_b
         given_why = limit_reasons(given, criterion_of(case), limits)
     else:
-        as_given, _, n_a, given_why = _evaluate(case, objective, None, bit_depth, limits)
+        as_given, _, n_a, given_why = _evaluate(case, objective, None, bit_depth, limits,
+                                                cont=cont)
         baseline, _, n_b, _ = _evaluate(case.without_aots(), objective, None, bit_depth)
         runs += n_a + n_b + 1
 
@@ -414,41 +566,64 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
 
     def evaluate(i, case_model):
         nonlocal runs, done, total
-        c = placed[i] if case_model or not use_screen else screen_case(placed[i])
-        value, res, n_run, why = _evaluate(c, objective, target, bit_depth, limits)
+        full = case_model or not use_screen
+        c = placed[i] if full else screen_case(placed[i])
+        pos, force, freq = grid[i]
+        cont.at = tuple(pos) + (force, freq)
+        start = as_given if objective == "wob" and math.isfinite(as_given) else None
+        if full and use_screen and math.isfinite(rows[i].get("screen_objective", math.nan)):
+            # a re-run starts at the screen's root, moved by the mean difference seen
+            seen = [rows[j]["objective"] - rows[j]["screen_objective"] for j in results
+                    if math.isfinite(rows[j]["objective"])]
+            guess = rows[i]["screen_objective"] + (float(np.mean(seen)) if seen else 0.0)
+        else:
+            guess = cont.nearest_wob(start) if full else screen_wob[0] or start
+        value, res, n_run, why = _evaluate(
+            c, objective, target, bit_depth, limits, cont=cont if full else None,
+            guess=guess, xtol=WOB_TOL if full else SCREEN_XTOL)
         runs += n_run
         row = rows[i]
-        if not case_model and use_screen:
-            row["screen_objective"] = value
-        _fill(row, value, res, case.aot_model if case_model or not use_screen
-              else SCREEN_MODEL, as_given, sense)
+        margin = checks_margin(res, criterion_of(case)) if math.isfinite(value) else math.nan
+        if not full:
+            row["screen_objective"], row["_screen_margin"] = value, margin
+            if objective == "wob" and math.isfinite(value):
+                screen_wob[0] = value
+        _fill(row, value, res, case.aot_model if full else SCREEN_MODEL, as_given, sense)
         row["reasons"] = " | ".join(why)
         row["feasible"] = bool(not why and math.isfinite(value))
         row["_wob"] = float(res.tnd.wob) if math.isfinite(value) else math.nan
+        if full:
+            row["_margin"] = margin
+            results[i] = res
         done += 1
         if progress is not None:
             progress(done, total)
 
+    results: dict = {}
+    screen_wob = [None]     # the last screened root: the next candidate's first WOB
     for i in todo:
         evaluate(i, case_model=not use_screen)
-    final = [i for i in todo if rows[i]["feasible"]]
+    corrections = None
     if use_screen:
         # the screen's feasible candidates by their objective, then the others (a limit
-        # the screen's model breaks may hold with the case's): re-run in batches until one
-        # is feasible with the case's model
+        # the screen's model breaks may hold with the case's): re-run in batches, best
+        # first, until the screen rules out every candidate not re-run (_undecided)
         def order(ids):
-            ids = [i for i in ids if math.isfinite(rows[i]["objective"])]
-            return sorted(ids, key=lambda i: rows[i]["objective"], reverse=sense == "max")
-        ranked = (order(i for i in todo if rows[i]["feasible"])
-                  + order(i for i in todo if not rows[i]["feasible"]))
-        final = []
-        while ranked and not final:
-            batch, ranked = ranked[:max(int(rerun), 1)], ranked[max(int(rerun), 1):]
+            return sorted(ids, key=lambda i: (not rows[i]["feasible"],
+                                              -OBJ_SIGN[sense] * rows[i]["screen_objective"]
+                                              if math.isfinite(rows[i]["screen_objective"])
+                                              else math.inf))
+        tol_v = WOB_TOL if objective in ("wob", "max_wob") else 0.0
+        pending = order(todo)
+        while pending:
+            batch = pending[:max(int(rerun), 1)]
             if done >= total:
                 total += len(batch)
             for i in batch:
                 evaluate(i, case_model=True)
-            final = [i for i in batch if rows[i]["feasible"]]
+            left, corrections = _undecided(rows, todo, results, sense, tol_v)
+            pending = order(left)
+    final = [i for i in todo if rows[i]["feasible"] and i in results]
     frame = pd.DataFrame(rows)
     for col in CANDIDATE_COLUMNS:
         if col not in frame.columns:
@@ -464,11 +639,13 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
             pick = max(tied, key=lambda i: rows[i]["hookload_N"])
         best = frame.iloc[pick].to_dict()
         best_case = placed[pick].replace(operation={"wob": rows[pick]["_wob"]})
+        # cold, outside the search's Continuation: the same answer from a single run
         res = model.run(best_case, bit_depth=bit_depth)
         runs += 1
-        check = {"hookload_N": res.hookload, "wob_N": res.wob,
-                 "matches": bool(res.hookload == best["hookload_N"]
-                                 and res.wob == best["wob_N"]),
+        tol_h = check_tolerance(res.hookload - res.base.hookload)
+        check = {"hookload_N": res.hookload, "wob_N": res.wob, "tolerance_N": tol_h,
+                 "matches": bool(abs(res.hookload - best["hookload_N"]) <= tol_h
+                                 and abs(res.wob - best["wob_N"]) <= tol_h),
                  "warnings": [w.code for w in res.warnings]}
     frame = frame.drop(columns=["_wob"], errors="ignore")
     if best is not None:
@@ -477,13 +654,55 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
            explain(frame, best, objective, sense) if not two else "two tools: see the map")
     scr = None
     if use_screen:
-        m = int((frame["model"] == case.aot_model).sum())
+        m = len(results)
         scr = {"model": SCREEN_MODEL, "rerun_model": case.aot_model, "rerun": m,
+               "corrections": corrections,
                "text": f"all {len(todo)} allowed candidates run with the paper's averaged "
-                       f"model (Eq. 5-11) as a pre-screen; the {m} best re-run with the "
-                       f"case's {case.aot_model} model, the best chosen among those"}
+                       f"model (Eq. 5-11) as a pre-screen; {m} re-run with the case's "
+                       f"{case.aot_model} model, best first, until no other could beat the "
+                       "best re-run or pass the limits by the largest difference seen "
+                       "between the two models; the best chosen among those re-run"}
     return Optimum(frame, best, objective, sense, float(baseline), float(as_given), target,
                    runs, {"range_m": (lo, hi), "tool_length_m":
                           case.string.components[k].length}, why, case.aot_model, scr,
                    {**constraints.in_force(case, k), "limits": sorted(limits)}, check,
                    best_case, given_why)
+
+
+
+def checks_margin(res, criterion):
+    """The buckling margin (N, ≥ 0: met) of a run's T&D for ``criterion`` (helical, or
+    sinusoidal for that criterion)."""
+    from ..tnd import checks
+    return checks.buckling_margin(res.tnd, "sinusoidal" if criterion == "sinusoidal"
+                                  else "helical")[0]
+
+
+def _undecided(rows, todo, results, sense, tol):
+    """The screened candidates the screen cannot rule out: not run with the case's model,
+    and either the screen's value, corrected by the largest difference seen between the
+    two models on the candidates run with both (plus ``tol``), could beat the best run, or
+    the screen's buckling margin, corrected the same way, is not surely past the limit.
+    Also (dict) the corrections."""
+    d_v = [rows[i]["objective"] - rows[i]["screen_objective"] for i in results
+           if math.isfinite(rows[i]["objective"]) and math.isfinite(rows[i]["screen_objective"])]
+    d_b = [rows[i]["_margin"] - rows[i]["_screen_margin"] for i in results
+           if math.isfinite(rows[i]["_margin"]) and math.isfinite(rows[i]["_screen_margin"])]
+    up = (max(d_v) if sense == "max" else -min(d_v)) if d_v else math.inf
+    lowest_b = min(d_b) if d_b else -math.inf
+    ok = [rows[i]["objective"] for i in results if rows[i]["feasible"]]
+    best = (max if sense == "max" else min)(ok) if ok else None
+    sign = 1.0 if sense == "max" else -1.0
+    out = []
+    for i in todo:
+        if i in results:
+            continue
+        v, b = rows[i]["screen_objective"], rows[i]["_screen_margin"]
+        if not (math.isfinite(v) and math.isfinite(b)):
+            out.append(i)
+            continue
+        broken = b + lowest_b - tol >= 0
+        worse = best is not None and sign * (v - best) + up + tol < 0
+        if not (broken or worse):
+            out.append(i)
+    return out, {"objective_N": up, "margin_N": lowest_b}
