@@ -24,10 +24,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import aot_friction, static_tnd
+from ..model import static_tnd
+from ..sweep import Continuation
 from ..tnd import sheaves, soft, viscous
 from ..tnd.operations import Operation, friction_split
 from ..tnd.stiff import ConvergenceError
+
+#: The full model's AOT runs go through one :class:`PointContinuation` (each point
+#: warm-started from the nearest bit depth solved, in the same mode); False: each cold.
+CONTINUATION = True
 
 #: Forward-difference step of the Jacobian (in μ: the model is smooth, the truncation
 #: error is ~1e-4 relative).
@@ -120,8 +125,26 @@ def fast_hook(layout: Layout, p: Point, lin: Linearisation, theta) -> tuple[floa
     return tension[0] + p.op.block_weight + lin.corr_h, torque[0] + lin.corr_t
 
 
-def linearise(case, layout: Layout, p: Point, lin: Linearisation, theta) -> Linearisation:
-    """The full model (the case's AOT model, soft or stiff) of one point at θ."""
+class PointContinuation(Continuation):
+    """The sweep path's :class:`~aotdrag.sweep.Continuation` over calibration points: the
+    mesh of a run is the point's own with the friction of the estimate θ (``mesh``, set
+    before each run), not the case's; each point is warm-started from the nearest bit
+    depth solved in its mode (at this θ or an earlier one: θ moves little between the
+    outer iterations)."""
+
+    def __init__(self, case, warm=True):
+        super().__init__(case, warm=warm)
+        self.mesh = None
+
+    def mesh_at(self, bit_depth, friction_factor=None):
+        return self.mesh
+
+
+def linearise(case, layout: Layout, p: Point, lin: Linearisation, theta,
+              cont: PointContinuation | None = None) -> Linearisation:
+    """The full model (the case's AOT model through :func:`aotdrag.model.run`, coupled as
+    ``aotdrag run`` is; soft or stiff) of one point at θ; the AOT runs through ``cont``
+    when given."""
     stiff = case.model == "stiff"
     if not p.aot_on and not stiff:
         return lin
@@ -129,18 +152,25 @@ def linearise(case, layout: Layout, p: Point, lin: Linearisation, theta) -> Line
     mesh = dataclasses.replace(p.mesh, mu_s=mu_d * p.ratio, mu_d=mu_d)
     r_ax, r_t = lin.r_ax, lin.r_t
     try:
-        base = static_tnd(case, mesh, p.op, mu_ax0, mu_t0)
-        full = base
+        full = None
         if p.aot_on:
-            tools = [a for a in mesh.aots if a.active and a.force > 0]
-            mu_ax, mu_t, _, _ = aot_friction(mesh, p.op, base, tools, model=case.aot_model,
-                                             options=case.aot_options)
+            cont = PointContinuation(case, warm=False) if cont is None else cont
+            cont.mesh = mesh
+            # the point says the AOT runs (the data's flag, or the mode's pumps)
+            res = cont.run(dataclasses.replace(p.op, pumps=True))
+            cont.mesh = None
+            if res.with_aot is None or not np.isfinite(res.with_aot.tension).all():
+                why = next((w.message for w in res.warnings if w.code in (
+                    "not_converged", "lockup")), "no solution")
+                return dataclasses.replace(lin, failed=f"model: {why}")
             with np.errstate(invalid="ignore", divide="ignore"):
-                r_ax = np.where(mu_ax0 != 0, mu_ax / mu_ax0, 1.0)
-                r_t = np.where(mu_t0 != 0, mu_t / mu_t0, 1.0)
+                r_ax = np.where(mu_ax0 != 0, res.with_aot.mu_axial / mu_ax0, 1.0)
+                r_t = np.where(mu_t0 != 0, res.with_aot.mu_tangential / mu_t0, 1.0)
             if stiff:
                 full = static_tnd(case, mesh, p.op, mu_ax0 * (1 + eta * (r_ax - 1)),
                                   mu_t0 * (1 + eta * (r_t - 1)))
+        elif stiff:
+            full = static_tnd(case, mesh, p.op, mu_ax0, mu_t0)
     except ConvergenceError as exc:   # locked up or no stiff solution at θ
         return dataclasses.replace(lin, failed=f"model: {exc.message}")
     if not stiff:
@@ -169,6 +199,9 @@ class Problem:
     meas_t: np.ndarray
     use_t: np.ndarray
     depends: tuple[np.ndarray, ...]
+    #: the :class:`PointContinuation` of the full model's AOT runs (kept across the
+    #: relinearisations; None: made at the first)
+    sweep: object = dataclasses.field(default=None, compare=False, repr=False)
 
     @property
     def needs_relinearising(self) -> bool:
@@ -220,11 +253,20 @@ class Problem:
     def relinearised(self, theta) -> tuple[Problem, float]:
         """The problem with the full model rerun at θ, and the largest change of a
         hookload correction (N)."""
-        lins = tuple(linearise(self.case, self.layout, p, lin, theta)
-                     for p, lin in zip(self.points, self.lins))
+        cont = self.sweep if self.sweep is not None else PointContinuation(
+            self.case, warm=CONTINUATION)
+        # in neighbour order (bit depth, then mode), each AOT run warm-started from the
+        # nearest depth solved
+        order = sorted(range(len(self.points)), key=lambda k: (
+            self.points[k].op.bit_depth, self.points[k].op.mode, k))
+        lins = list(self.lins)
+        for k in order:
+            lins[k] = linearise(self.case, self.layout, self.points[k], self.lins[k], theta,
+                                cont)
+        lins = tuple(lins)
         worst = max((abs(new.corr_h - old.corr_h) for new, old in zip(lins, self.lins)
                      if new.failed is None), default=0.0) if self.case.model == "stiff" else 0.0
-        return dataclasses.replace(self, lins=lins), worst
+        return dataclasses.replace(self, lins=lins, sweep=cont), worst
 
 
 @dataclass(frozen=True)

@@ -480,8 +480,8 @@ def weight_transfer(case, wobs, bit_depth=None, tol=WOB_TOL, search=None) -> Wei
     and without.
 
     Without the AOTs every value is the T&D at that WOB. With them: a model run
-    (:func:`aotdrag.model.run`, through the sweep path) at the first, the middle and the
-    last WOB; between two model runs, the static T&D with their friction μ̄(x) interpolated
+    (:func:`aotdrag.model.run`, through the sweep path) at the first and the last WOB;
+    between two model runs, the static T&D with their friction μ̄(x) interpolated
     linearly in WOB (the frozen-friction T&D, :class:`_Search`). Each interval between
     runs is checked by a run at its middle WOB: where the interpolated hookload is more
     than :data:`WT_ACCEPT` ``tol`` (N) from the run, both halves are refined the same way,
@@ -532,22 +532,19 @@ def weight_transfer(case, wobs, bit_depth=None, tol=WOB_TOL, search=None) -> Wei
             return math.nan, math.nan
         return h, b
 
-    stack, accepted = [(0, n - 1, True)], []
+    stack = [(0, n - 1)]
     while stack:
-        i, k, top = stack.pop()
+        i, k = stack.pop()
         if k - i < 2:
             continue
         j = (i + k) // 2
         guess = reduced(wobs[j])[0]
         full(j)
-        # the whole curve is never taken from one check: each half is checked too; a
-        # check passes within a quarter of the tolerance, so that the values between
+        # a check passes within a quarter of the tolerance, so that the values between
         # the finer runs, not checked, are within the tolerance where the curve is
         # smooth (halving an interval quarters a linear interpolant's error)
-        if top or not abs(guess - hook[j]) <= WT_ACCEPT * tol:
-            stack += [(i, j, False), (j, k, False)]
-        else:
-            accepted.append((i, k))
+        if not abs(guess - hook[j]) <= WT_ACCEPT * tol:
+            stack += [(i, j), (j, k)]
     for j in range(n):
         if not is_run[j]:
             hook[j], base[j] = reduced(wobs[j])
@@ -572,8 +569,8 @@ def reach(case, wob=None, criterion=None, min_hookload=None, tol=DEPTH_TOL,
           efficiency=EFFICIENCY, n_scan=8) -> Reach:
     """The deepest bit depth (m) at which ``wob`` (N, default the case's) can be
     delivered without the criterion breaking, with the AOTs and without. The hole is
-    scanned at ``n_scan`` depths from the shallowest the BHA allows to TD; the deepest
-    scanned depth that delivers is bracketed against the next one (which does not) to
+    scanned at ``n_scan`` depths from the shallowest the BHA allows to TD, from TD up until
+    one delivers; the deepest scanned depth that delivers is bracketed against the next one (which does not) to
     ``tol`` (m). Between scan depths the limit is taken as monotone. All the depths of one
     string run through one Continuation (each warm-started from the nearest depth)."""
     criterion, min_hookload = _settings(case, criterion, min_hookload)
@@ -585,8 +582,14 @@ def reach(case, wob=None, criterion=None, min_hookload=None, tol=DEPTH_TOL,
     found = []
     for c in (case, case.without_aots()):
         margin = _delivers(c, wob, criterion, min_hookload, efficiency, WOB_TOL)
-        ms = [margin(float(d)) for d in depths]
-        ok = [k for k, m in enumerate(ms) if m < 0]
+        # from TD up to the deepest scanned depth that delivers (the same depth as a scan
+        # of all of them finds; the ones above it are not needed)
+        ms = {}
+        for k in range(len(depths) - 1, -1, -1):
+            ms[k] = margin(float(depths[k]))
+            if ms[k] < 0:
+                break
+        ok = [k for k, m in ms.items() if m < 0]
         if not ok:
             found.append((None, False))
         elif ok[-1] == len(depths) - 1:
