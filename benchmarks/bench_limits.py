@@ -112,7 +112,7 @@ def show(rows, title):
     print("well      " + " ".join(f"{k:>22}" for k in keys))
     for r in rows:
         print(f"{r['well']:<9} " + " ".join(
-            f"{r[k]:>22.4g}" if isinstance(r[k], float) else f"{str(r[k]):>22}"
+            f"{r[k]:>22.4g}" if isinstance(r[k], float) else f"{r[k]!s:>22}"
             for k in keys))
 
 

@@ -389,7 +389,7 @@ def test_cli_optimize_json_names_constraints_candidates_and_best(tmp_path):
         assert 200.0 <= c["position_m"] <= 600.0
     b = d["best"]
     assert b["feasible"] and d["check"]["matches"]
-    assert d["check"]["hookload_N"] == b["hookload_N"]
+    assert abs(d["check"]["hookload_N"] - b["hookload_N"]) <= d["check"]["tolerance_N"]
     assert b["gain"] == pytest.approx(b["objective"] - d["as_given"])
     bad = CliRunner().invoke(app, ["optimize", str(p), "--min-above-bit", "900 m",
                                    "--max-above-bit", "300 m"])
@@ -424,3 +424,50 @@ def test_max_wob_objective_rises_with_the_tool_force():
     placed = opt.place(c, [row["position_m"]], force=row["force_N"])
     assert L.max_wob(placed).wob_N == pytest.approx(row["objective"])
     assert isinstance(o.frame, pd.DataFrame)
+
+
+# --- the sweep path: the optimum of the exhaustive cold search ------------------------------
+
+def _exhaustive(case, target, positions):
+    """Every candidate with the case's model, each WOB its own cold ``aotdrag.run``
+    (brentq on the hookload to 1 N): the best feasible WOB at ``target`` and where."""
+    from scipy.optimize import brentq
+    best = (None, -np.inf)
+    for p in positions:
+        placed = opt.place(case, [p])
+
+        def h(w, placed=placed):
+            return aotdrag.run(placed.replace(operation={"wob": float(w)})).hookload - target
+        hi = 1e4
+        while h(hi) > 0:
+            hi *= 2.0
+        w = brentq(h, 0.0, hi, xtol=1.0) if h(0.0) > 0 else np.nan
+        r = aotdrag.run(placed.replace(operation={"wob": float(w)}))
+        if np.isfinite(w) and not opt.limit_reasons(r) and w > best[1]:
+            best = (p, w)
+    return best
+
+
+def test_the_optimum_is_the_exhaustive_cold_one_and_the_string_is_kept():
+    """On the cheap generated wells (default AOT model): the screened, warm-started search
+    finds the WOB of an exhaustive search of every candidate by cold single runs, within
+    the tolerance (the WOB's 100 N and the coupling's); the case it was given is unchanged,
+    and the cold check of the best agrees within its stated tolerance."""
+    for case in _cheap():
+        before = (case.string, case.operation)
+        o = opt.optimize_position(case, n=7)
+        assert o.screen is not None and o.aot_model == "harmonic"
+        assert (case.string, case.operation) == before
+        target = o.target_hookload
+        pos = o.frame["position_m"][o.frame["excluded_by"].isna()].to_numpy()
+        p_ref, w_ref = _exhaustive(case, target, pos)
+        assert o.best is not None and p_ref is not None
+        tol = opt.WOB_TOL + o.check["tolerance_N"]
+        assert o.best["objective"] == pytest.approx(w_ref, abs=tol)
+        assert o.check["matches"]
+        assert abs(o.check["hookload_N"] - o.best["hookload_N"]) <= o.check["tolerance_N"]
+        # the best case is the given string with the tool moved: same length and mass
+        depth = case.operation.bit_depth
+        assert _lengths(o.best_case.string, depth).sum() == pytest.approx(depth, abs=1e-9)
+        assert _mass(o.best_case.string, depth) == pytest.approx(_mass(case.string, depth),
+                                                                 abs=1e-6)

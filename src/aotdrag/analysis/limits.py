@@ -36,6 +36,10 @@ from ..tnd import checks
 #: Default tolerances: WOB (N) and bit depth (m).
 WOB_TOL = 100.0
 DEPTH_TOL = 1.0
+#: Bit depths (m) a warm start may come from in the reach's search: the scan's depths
+#: are hundreds of metres apart, and a start from one of them cost the default AOT model
+#: more than a cold run (benchmarks/README.md).
+WARM_DEPTH = 100.0
 #: A weight-transfer check passes within this fraction of the tolerance.
 WT_ACCEPT = 0.25
 #: Weight-transfer efficiency −dW/dH below which the ``lockup`` criterion is met.
@@ -333,6 +337,58 @@ class _Search:
         return sorted(w for w, r in self.cache.items() if r.not_converged)
 
 
+class _Nearby(Continuation):
+    """The sweep path's :class:`~aotdrag.sweep.Continuation` with neighbours of the
+    caller's choosing: a run is warm-started from the nearest point solved in ``at`` (set
+    before each run, scaled by ``scale``: the optimiser's tool position, force and
+    frequency; the reach's bit depth), then in WOB (the AOT model's warm start follows a
+    moved tool, :mod:`aotdrag.aot.models.harmonic`), if within ``reach`` (scaled; default
+    0: the same point only, e.g. a candidate's WOB iterations), else cold."""
+
+    #: Starts kept (each holds arrays of the mesh's size).
+    KEPT = 64
+
+    def __init__(self, case, scale=(100.0,), reach=0.0, warm_wob=0.1):
+        super().__init__(case)
+        self.reach, self.warm_wob = float(reach), float(warm_wob)
+        self.at: tuple | None = None
+        self.scale = tuple(float(x) for x in scale)
+        self.solved: list = []     # (at, wob, warm start)
+
+    def _distance(self, at):
+        return sum(abs(x - y) / s for x, y, s in zip(at, self.at, self.scale))
+
+    def _nearest(self, factor, op):
+        if self.at is None or not self.solved:
+            return super()._nearest(factor, op)
+        best = min(self.solved, key=lambda e: (self._distance(e[0]), abs(e[1] - op.wob)))
+        d = self._distance(best[0])
+        # another point's start only within ``reach`` (default 0: none) and at a WOB
+        # within ``warm_wob`` of it: a start from the optimiser's next candidate at the
+        # same WOB cost the AOT model 240 Newton steps where a cold run took about 30,
+        # one from a reach scan depth 900 m away more than a cold run (benchmarks/README)
+        near = d == 0 or (d <= self.reach + 1e-9
+                          and abs(best[1] - op.wob) <= self.warm_wob * max(op.wob, 1e3))
+        return best[2] if near else None
+
+    def nearest_wob(self, default):
+        """The WOB of the nearest candidate solved (a first guess), else ``default``."""
+        if self.at is None or not self.solved:
+            return default
+        near = min(self._distance(e[0]) for e in self.solved)
+        return [e[1] for e in self.solved if self._distance(e[0]) == near][-1]
+
+    def run(self, operation=None, friction_factor=None, *, bit_depth=None, case=None):
+        res = super().run(operation, friction_factor, bit_depth=bit_depth, case=case)
+        ws = getattr(res, "warm_start", None)
+        if self.warm and ws is not None and self.at is not None:
+            op = res.operation or res.case.operation
+            self.solved.append((self.at, float(op.wob), ws))
+            if len(self.solved) > self.KEPT:
+                del self.solved[0]
+        return res
+
+
 def _runner(case, bit_depth=None, cont=None):
     """model.run at a WOB through the one sweep path, memoised (a :class:`_Search`)."""
     return _Search(case, bit_depth, cont)
@@ -556,9 +612,10 @@ def weight_transfer(case, wobs, bit_depth=None, tol=WOB_TOL, search=None) -> Wei
 def _delivers(case, wob, criterion, min_hookload, efficiency, tol, cont=None):
     """margin(bit depth) ≥ 0 where ``wob`` cannot be delivered at that bit depth (each depth
     through one shared Continuation: warm-started from the nearest depth solved)."""
-    cont = Continuation(case) if cont is None else cont
+    cont = _Nearby(case, (1.0,), WARM_DEPTH) if cont is None else cont
 
     def margin(depth):
+        cont.at = (float(depth),)
         m, _ = _margin_fn(_Search(case, depth, cont), criterion, min_hookload, efficiency,
                           tol)
         return m(wob)

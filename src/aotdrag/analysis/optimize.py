@@ -54,8 +54,7 @@ from .. import model
 from ..aot.models.coupling import COUPLED_TOL
 from ..drillstring import remove_tool, tool_position
 from ..errors import InputError
-from ..sweep import Continuation
-from .limits import WOB_TOL, _Search
+from .limits import WOB_TOL, _Nearby, _Search
 from .placement import (  # noqa: F401  (the optimiser's public names)
     SHOCK_SPACING,
     SURFACE_CLEARANCE,
@@ -146,60 +145,6 @@ def explain(frame, best, objective, sense, constraints=None, range_m=None) -> st
 
 # --- objectives ----------------------------------------------------------------------------
 
-class _Neighbours(Continuation):
-    """The sweep path's :class:`~aotdrag.sweep.Continuation` with the optimiser's
-    neighbours: every candidate has the same bit depth, so a run is warm-started from the
-    nearest candidate solved in (tool position, force, frequency) — ``at``, set before each
-    run, scaled by ``scale`` — then in WOB (the AOT model's warm start follows the tool to
-    its new place, :mod:`aotdrag.aot.models.harmonic`), if within ``reach`` (scaled; default
-    0: the same candidate only, its WOB iterations), else cold."""
-
-    #: Starts kept (each holds arrays of the mesh's size).
-    KEPT = 64
-
-    def __init__(self, case, scale=(100.0,), reach=0.0):
-        super().__init__(case)
-        self.reach = float(reach)
-        self.at: tuple | None = None
-        self.scale = tuple(float(x) for x in scale)
-        self.solved: list = []     # (at, wob, warm start)
-
-    def _distance(self, at):
-        return sum(abs(x - y) / s for x, y, s in zip(at, self.at, self.scale))
-
-    def _nearest(self, factor, op):
-        if self.at is None or not self.solved:
-            return super()._nearest(factor, op)
-        best = min(self.solved, key=lambda e: (self._distance(e[0]), abs(e[1] - op.wob)))
-        d = self._distance(best[0])
-        # another candidate's start only within ``reach`` (default 0: none) and at a WOB
-        # within WARM_WOB: the objective is not smooth in the position (the tool's
-        # waves); a start from the next candidate at the same WOB cost the AOT model 240
-        # Newton steps where a cold run took about 30 (benchmarks/README.md)
-        near = d == 0 or (d <= self.reach + 1e-9
-                          and abs(best[1] - op.wob) <= WARM_WOB * max(op.wob, 1e3))
-        return best[2] if near else None
-
-    def nearest_wob(self, default):
-        """The WOB of the nearest candidate solved (a first guess), else ``default``."""
-        if self.at is None or not self.solved:
-            return default
-        near = min(self._distance(e[0]) for e in self.solved)
-        return [e[1] for e in self.solved if self._distance(e[0]) == near][-1]
-
-    def run(self, operation=None, friction_factor=None, *, bit_depth=None, case=None):
-        res = super().run(operation, friction_factor, bit_depth=bit_depth, case=case)
-        ws = getattr(res, "warm_start", None)
-        if self.warm and ws is not None and self.at is not None:
-            op = res.operation or res.case.operation
-            self.solved.append((self.at, float(op.wob), ws))
-            if len(self.solved) > self.KEPT:
-                del self.solved[0]
-        return res
-
-
-#: A start from another candidate only within this fraction of the WOB.
-WARM_WOB = 0.1
 #: Most steps of the frozen-friction Newton of :func:`wob_at_hookload` before it falls
 #: back to bracketing.
 NEWTON_STEPS = 6
@@ -473,7 +418,7 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
     with the case's model finds, unless the two models differ on a candidate not re-run
     by more than on every one re-run. All runs with the case's model go through one
     Continuation (each WOB of a candidate warm-started from the candidate's last; another
-    candidate's start cost more than a cold one, :class:`_Neighbours`); the best is run
+    candidate's start cost more than a cold one, :class:`.limits._Nearby`); the best is run
     once more cold (``check``: the same hookload
     within :func:`check_tolerance`).
 
@@ -509,7 +454,7 @@ def optimize_position(case, positions=None, objective="wob", hookload=None, prog
     # one Continuation for every run with the case's model: each candidate warm-started
     # from the nearest one solved (position, force, frequency), its WOB root from there
     step = float(np.median(np.diff(positions))) if len(positions) > 1 else 100.0
-    cont = _Neighbours(case, (max(step, 1e-3),) * (2 if positions2 is not None else 1)
+    cont = _Nearby(case, (max(step, 1e-3),) * (2 if positions2 is not None else 1)
                        + (max(spec.force, 1.0), max(spec.frequency, 1e-3)))
     own = tool_position(case.string, k)
     cont.at = ((own, own + case.string.components[k].length) if positions2 is not None

@@ -15,11 +15,42 @@ def _workbook(key, system) -> bytes:
     return workbook_bytes(result_sheets(ui.result(), system))
 
 
+def _on_depth(key):
+    def cb():
+        ui.update_doc(tables.set_operation(ui.doc(), ui.units(),
+                                           bit_depth=st.session_state[key]))
+        # the sidebar's bit-depth input shows the case's again
+        for k in [k for k in st.session_state if str(k).startswith("op_bit_depth_")]:
+            del st.session_state[k]
+    return cb
+
+
+def depth_slider(case, system) -> None:
+    """A bit-depth slider over the hole (from just below the string's fixed length to TD):
+    moving it changes the case's bit depth, and the result comes through the sweep path,
+    warm-started from the nearest depth visited, kept per depth (:func:`ui.result`)."""
+    from ..units import from_si
+    scale = float(from_si(1.0, "length", system)[0])
+    fixed = float(sum(c.length or 0.0 for c in case.string.components))
+    hi = float(case.wellbore.depth)
+    lo = min(hi, fixed + 1.0)
+    if not hi > lo:
+        return
+    now = min(max(float(case.operation.bit_depth), lo), hi)
+    key = f"results_depth_{st.session_state.rev}_{system}_{now:.3f}"
+    st.slider(f"Bit depth [{tables.unit('length', system)}]", min_value=round(lo * scale, 1),
+              max_value=round(hi * scale, 1), value=round(now * scale, 1),
+              step=round(10.0 * scale, 1), key=key, on_change=_on_depth(key),
+              help="The result at another bit depth, warm-started from the nearest one "
+                   "shown before (each depth's result is kept)")
+
+
 @ui.guard
 def results():
     res = ui.result()
     system = ui.units()
     st.title(res.case.name)
+    depth_slider(res.case, system)
     st.caption(f"{res.case.operation.mode.replace('_', ' ')} at bit depth "
                f"{ui.fmt(res.mesh.bit_depth, 'length', system, 1)}, {res.tnd.model} string"
                + (f", AOT model {res.case.aot_model}" if res.with_aot is not None else ""))

@@ -107,10 +107,12 @@ def _case(text: str, files: tuple):
     return workspace.load(text, dict(files))
 
 
-@st.cache_resource(max_entries=64, show_spinner=False)
-def _result(text: str, files: tuple):
-    from .. import model
-    return model.run(_case(text, files))
+@st.cache_resource(max_entries=16, show_spinner=False)
+def _depths(key: str, files: tuple, _text: str):
+    """The :class:`~aotdrag.app.depths.DepthSweep` of the case ``key`` (its text without
+    the bit depth; ``_text`` the first text seen, not hashed: not part of the key)."""
+    from .depths import DepthSweep
+    return DepthSweep(_case(_text, files))
 
 
 def case():
@@ -119,8 +121,13 @@ def case():
 
 
 def result():
-    """The session's :class:`~aotdrag.model.Result` (cached on the case text)."""
-    return _result(st.session_state.doc_text, _files_key())
+    """The session's :class:`~aotdrag.model.Result`: when the case changes only in its
+    bit depth (the sidebar's control), through the sweep path, warm-started from the
+    nearest depth visited, one result kept per depth (:mod:`aotdrag.app.depths`)."""
+    from .depths import depth_free_key
+    text, files = st.session_state.doc_text, _files_key()
+    c = _case(text, files)
+    return _depths(depth_free_key(tables.parse(text)), files, text).result(c)
 
 
 def cache_key(*params) -> tuple:
