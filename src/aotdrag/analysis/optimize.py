@@ -35,10 +35,17 @@ Objectives (``objective``):
 
 The AOT model is the case's. When it is not the paper's averaged model (Eq. 5-11, a few ms
 a run against ~0.1 s for the default harmonic model) and ``screen`` is on, every candidate is
-first run with the averaged model, and the best ``rerun`` feasible ones are run again with
-the case's model; the best is chosen among those (the next ones are taken if none of them is
-feasible). Finally the best case is built and run once more (:attr:`Optimum.check`): its
-hookload and WOB are what the optimiser reports.
+first run with the averaged model (its WOB root to :data:`SCREEN_XTOL`), and candidates are
+re-run with the case's model, best first, ``rerun`` at a time, until the screen rules out
+every other one: none could beat the best re-run, or pass the limits, by the largest
+difference seen between the two models on the candidates re-run (the search then finds the
+optimum an exhaustive search with the case's model finds, ``tests/test_optimize.py``). All
+runs with the case's model go through one :class:`~aotdrag.sweep.Continuation` (a
+candidate's WOB iterations warm-started from its own last; the WOB at the target hookload
+by Newton on model runs with the frozen-friction T&D between them). Finally the best case is
+built and run once more, cold (:attr:`Optimum.check`): its hookload and WOB are what the
+optimiser reports, and ``matches`` says they agree with the search's within
+:func:`check_tolerance` (twice the coupling's tolerance of the gain).
 """
 
 from __future__ import annotations
@@ -54,7 +61,7 @@ from .. import model
 from ..aot.models.coupling import COUPLED_TOL
 from ..drillstring import remove_tool, tool_position
 from ..errors import InputError
-from .limits import WOB_TOL, _Nearby, _Search
+from .limits import WOB_TOL
 from .placement import (  # noqa: F401  (the optimiser's public names)
     SHOCK_SPACING,
     SURFACE_CLEARANCE,
@@ -71,6 +78,8 @@ from .placement import (  # noqa: F401  (the optimiser's public names)
     place,
     shock_tool,
 )
+from .search import Nearby as _Nearby
+from .search import Search as _Search
 
 OBJECTIVES = {"wob": "max", "buckled_length": "min", "hookload": "max", "max_wob": "max"}
 OBJ_SIGN = {"max": 1.0, "min": -1.0}
