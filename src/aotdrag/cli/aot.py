@@ -119,10 +119,12 @@ def optimize(
         "--open-hole", help="Keep the tool out of casing (below the last shoe).")] = False,
     screen: Annotated[bool, typer.Option(
         "--screen/--no-screen", help="Pre-screen with the paper's averaged model and re-run "
-                                     "the best with the case's model (when they differ).")]
+                                     "with the case's model, best first, until the screen "
+                                     "rules out the rest (when the models differ).")]
         = True,
     rerun: Annotated[int, typer.Option(
-        "--rerun", help="Candidates re-run with the case's model after the screen.")] = 5,
+        "--rerun", help="Candidates re-run with the case's model at a time after the "
+                        "screen.")] = 5,
     hookload: Annotated[str | None, typer.Option(
         "--hookload", help="Target hookload for --objective wob (default: the case's).")] = None,
     forces: Annotated[str | None, typer.Option(
