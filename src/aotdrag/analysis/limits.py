@@ -38,7 +38,6 @@ import pandas as pd
 
 from ..errors import InputError
 from ..io import jsonable
-from ..sweep import Continuation
 from ..tnd import checks
 from .search import Nearby as _Nearby
 from .search import Search as _Search
@@ -503,7 +502,8 @@ def weight_transfer(case, wobs, bit_depth=None, tol=WOB_TOL, search=None) -> Wei
 
 def _delivers(case, wob, criterion, min_hookload, efficiency, tol, cont=None):
     """margin(bit depth) ≥ 0 where ``wob`` cannot be delivered at that bit depth (each depth
-    through one shared Continuation: warm-started from the nearest depth solved)."""
+    through one shared Continuation: warm-started from the nearest depth solved within
+    :data:`WARM_DEPTH`, else cold)."""
     cont = _Nearby(case, (1.0,), WARM_DEPTH) if cont is None else cont
 
     def margin(depth):
@@ -521,7 +521,8 @@ def reach(case, wob=None, criterion=None, min_hookload=None, tol=DEPTH_TOL,
     scanned at ``n_scan`` depths from the shallowest the BHA allows to TD, from TD up until
     one delivers; the deepest scanned depth that delivers is bracketed against the next one (which does not) to
     ``tol`` (m). Between scan depths the limit is taken as monotone. All the depths of one
-    string run through one Continuation (each warm-started from the nearest depth)."""
+    string run through one Continuation (each warm-started from the nearest depth within
+    :data:`WARM_DEPTH`)."""
     criterion, min_hookload = _settings(case, criterion, min_hookload)
     wob = float(case.operation.wob if wob is None else wob)
     td = float(case.wellbore.depth)
@@ -554,15 +555,17 @@ def reach(case, wob=None, criterion=None, min_hookload=None, tol=DEPTH_TOL,
 def limit_profile(case, depths, criterion=None, min_hookload=None, tol=WOB_TOL,
                   efficiency=EFFICIENCY) -> LimitProfile:
     """The largest WOB (N) at each bit depth of ``depths`` (m), with and without AOTs (one
-    Continuation per string over all the depths)."""
+    Continuation per string over all the depths, warm from depths within
+    :data:`WARM_DEPTH`)."""
     depths = np.asarray(depths, dtype=float)
     crit, _ = _settings(case, criterion, min_hookload)
     strings = (case, case.without_aots())
-    conts = [Continuation(c) for c in strings]
+    conts = [_Nearby(c, (1.0,), WARM_DEPTH) for c in strings]
     rows = []
     for d in depths:
         pair = []
         for c, cont in zip(strings, conts):
+            cont.at = (float(d),)
             lim = max_wob(c, criterion, min_hookload, tol, efficiency, bit_depth=float(d),
                           search=_Search(c, float(d), cont))
             pair.append(math.nan if lim.wob_N is None else lim.wob_N)
