@@ -59,7 +59,7 @@ def test_results_page_slider_moves_the_bit_depth_through_the_sweep():
     at.run()
     assert not at.exception
     slider = at.slider[0]
-    assert slider.label == "Bit depth [m]" and slider.value == pytest.approx(3000.0)
+    assert slider.label == "Bit at MD [m]" and slider.value == pytest.approx(3000.0)
     slider.set_value(2700.0).run()
     assert not at.exception
     assert at.slider[0].value == pytest.approx(2700.0)

@@ -38,7 +38,7 @@ def depth_slider(case, system) -> None:
         return
     now = min(max(float(case.operation.bit_depth), lo), hi)
     key = f"results_depth_{st.session_state.rev}_{system}_{now:.3f}"
-    st.slider(f"Bit depth [{tables.unit('length', system)}]", min_value=round(lo * scale, 1),
+    st.slider(f"Bit at MD [{tables.unit('length', system)}]", min_value=round(lo * scale, 1),
               max_value=round(hi * scale, 1), value=round(now * scale, 1),
               step=round(10.0 * scale, 1), key=key, on_change=_on_depth(key),
               help="The result at another bit depth, warm-started from the nearest one "
