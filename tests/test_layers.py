@@ -28,7 +28,7 @@ LAYERS = {
     "friction": 1, "aot": 1, "survey": 1, "wellbore": 1, "drillstring": 1, "tnd": 1,
     "dynamics": 1, "study": 1, "fielddata": 1, "catalog": 1,
     "case": 2, "guards": 2, "case_trajectory": 2, "case_mud": 2,
-    "model": 3, "budget": 3, "sweep": 3,
+    "model": 3, "budget": 3, "sweep": 3, "sweep_reduced": 3,
     "analysis": 4,
     "plots": 5,
     "report": 6,

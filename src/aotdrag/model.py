@@ -32,7 +32,7 @@ if TYPE_CHECKING:
 
 __all__ = ["HARMONIC_ELEMENTS_PER_WAVELENGTH", "HARMONIC_ETA", "Result", "SweepStart",
            "aot_friction", "base_friction", "default_harmonics", "mesh_of", "run",
-           "static_tnd", "with_friction_factor"]
+           "run_with_friction", "static_tnd", "with_friction_factor"]
 
 _MESH_CACHE: dict = {}
 _MESH_CACHE_SIZE = 64
@@ -133,7 +133,11 @@ class Result:
     ``base_warnings`` those of ``base`` when it is not :attr:`tnd`; ``warm_start`` what
     this run hands to a next one nearby (``run(..., warm_start=)``): a
     :class:`SweepStart` (the AOT model's last pass and the coupled contact force; None
-    without an AOT model run)."""
+    without an AOT model run); ``aot_solve`` how the answer with the AOTs was obtained:
+    ``solved`` (the case's AOT model at this point, :func:`run`) or ``interpolated`` (a
+    sweep's reduced model between solved points, :func:`run_with_friction`);
+    ``aot_warnings`` the AOT model's and its coupling's own warnings (part of
+    ``warnings``: what a reduced model carries to the points between solves)."""
 
     case: Case
     mesh: Mesh
@@ -144,6 +148,8 @@ class Result:
     base_warnings: list[ResultWarning] = field(default_factory=list)
     warm_start: object = field(default=None, repr=False)
     operation: Operation | None = None   # what was run (default: the case's)
+    aot_solve: str = "solved"
+    aot_warnings: list[ResultWarning] = field(default_factory=list, repr=False)
 
     @property
     def locked_up(self) -> bool:
@@ -271,7 +277,8 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
     if is_coupled and isinstance(warm_start, SweepStart):
         f_n = warm_start.contact_force(mesh, f_n)
     coupled = _coupled_aot(case, mesh, op, f_n, active, base.hookload, model_warm)
-    aot, (with_aot, aot_w) = coupled.friction, (coupled.tnd, list(coupled.note))
+    aot, (with_aot, note) = coupled.friction, (coupled.tnd, list(coupled.note))
+    aot_w = []
     if case.aot_model in aot_models.COUPLED_MODELS:
         if not coupled.settled:
             settings = aot_models.CouplingSettings.from_options(case.aot_options)
@@ -282,11 +289,36 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
     zones = list(aot.zones) + [Zone.inactive(a, _why_inactive(a, op)) for a in mesh.aots
                                if a not in active]
     return Result(case, mesh, base, with_aot, zones,
-                  loader_w + aot_w + checks.check(with_aot, mesh, op.mode, limits),
+                  loader_w + note + aot_w + checks.check(with_aot, mesh, op.mode, limits),
                   base_w + checks.check(base, mesh, op.mode, limits),
                   _sweep_start(mesh, coupled.warm_start, f_n_source.contact_force,
                                with_aot.contact_force, is_coupled),
-                  operation=op)
+                  operation=op, aot_warnings=aot_w)
+
+
+def run_with_friction(case, operation: Operation, mesh, mu_axial, mu_tangential, *,
+                      zones=(), aot_warnings=(), displacement=None,
+                      aot_solve: str = "interpolated") -> Result:
+    """The :class:`Result` of ``operation`` on ``mesh`` (at its bit depth) with the AOTs'
+    friction given instead of solved: ``mu_axial``, ``mu_tangential`` per element. The T&D
+    without AOT, the T&D with those coefficients and the checks of both, as :func:`run`
+    ends; ``zones``, ``aot_warnings`` and ``displacement`` (U per element, m) are put on
+    the result as the AOT model's would be. A sweep's reduced model between solved bit
+    depths (:mod:`aotdrag.sweep_reduced`) predicts the coefficients and carries the
+    zones and warnings of the solves it predicts from."""
+    loader_w = list(getattr(case, "warnings", ()))
+    limits = getattr(case, "limits", None)
+    base, solve_w = _solve_checked(case, mesh, operation)
+    with_aot, note = _solve_checked(case, mesh, operation, mu_axial=mu_axial,
+                                    mu_tangential=mu_tangential)
+    if displacement is not None:
+        with_aot.extra["U"] = displacement
+    aot_w = list(aot_warnings)
+    return Result(case, mesh, base, with_aot, list(zones),
+                  loader_w + note + aot_w + checks.check(with_aot, mesh, operation.mode,
+                                                         limits),
+                  loader_w + solve_w + checks.check(base, mesh, operation.mode, limits),
+                  None, operation=operation, aot_solve=str(aot_solve), aot_warnings=aot_w)
 
 
 def _why_inactive(tool, op) -> str | None:

@@ -37,10 +37,11 @@ from dataclasses import dataclass
 
 from . import model
 from .errors import InputError
+from .sweep_reduced import AOT_SWEEPS, REDUCTION, curves, reduced_sweep
 from .tnd.operations import Operation
 
-__all__ = ["PINNED_THREADS", "Continuation", "SweepPoint", "counting", "default_workers",
-           "map_tasks", "neighbour_order", "point_summary", "sweep"]
+__all__ = ["AOT_SWEEPS", "PINNED_THREADS", "Continuation", "SweepPoint", "counting",
+           "default_workers", "map_tasks", "neighbour_order", "point_summary", "sweep"]
 
 #: Called (no arguments) after every point a :class:`Continuation` runs in this context:
 #: how a command shows the progress of an analysis that does not know its count ahead
@@ -63,6 +64,10 @@ def counting(callback: Callable[[], None]):
 PINNED_THREADS = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
                   "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
                   "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
+#: Codes of a warm-started point on which :class:`Continuation` runs the point again cold
+#: (and keeps the cold answer, a single run's): the solve did not converge, or a model fell
+#: back to a cruder one.
+RETRY_COLD = frozenset({"not_converged", "aot_model_fallback"})
 #: Chunks per worker: more chunks balance the load and refresh the progress more often;
 #: fewer keep more neighbours together for continuation.
 CHUNKS_PER_WORKER = 2
@@ -118,6 +123,9 @@ class Continuation:
 
     ``run(operation, friction_factor=None)`` returns the :class:`aotdrag.model.Result`.
     ``warm=False`` switches the warm starts off (each point cold, as a single run).
+    ``meshes``: another Continuation of the same case whose per-factor cases and per-depth
+    meshes this one shares (its warm starts stay its own: the reduced sweep's curves,
+    :mod:`aotdrag.sweep_reduced`, each continue on their own and build each mesh once).
     """
 
     #: Bit depths whose mesh is kept (the sweep moves in depth: the last few suffice).
@@ -126,12 +134,12 @@ class Continuation:
     #: nearest; a root finder's bracket stays within them).
     STARTS = 16
 
-    def __init__(self, case, warm: bool = True):
+    def __init__(self, case, warm: bool = True, meshes: Continuation | None = None):
         self.case = case
         self.warm = bool(warm) and _takes_warm_start()
-        self._cases: dict = {}
+        self._cases: dict = {} if meshes is None else meshes._cases
         self._starts: dict = {}    # (factor, mode) -> [(bit_depth, wob, warm_start)]
-        self._meshes: dict = {}    # bit depth -> {factor: mesh}
+        self._meshes: dict = {} if meshes is None else meshes._meshes   # depth -> {ff: mesh}
         self.runs = 0
 
     def mesh_at(self, bit_depth: float, friction_factor=None):
@@ -195,6 +203,12 @@ class Continuation:
         if case is None and "mesh" in _RUN_PARAMETERS:
             kw["mesh"] = self.mesh_at(op.bit_depth, friction_factor)
         res = model.run(base, operation=op, **kw)
+        if "warm_start" in kw and any(w.code in RETRY_COLD for w in res.warnings):
+            # a start from a neighbour can lead the frequency-domain solve astray where the
+            # cold start does not (issue-24 lateral: a slide point warm-started from 120 m
+            # deeper did not converge, cold it did): the single run's answer stands
+            res = model.run(base, operation=op,
+                            **{k: v for k, v in kw.items() if k != "warm_start"})
         self.runs += 1
         hook = _ON_RUN.get()
         if hook is not None:
@@ -212,7 +226,9 @@ def point_summary(result, point: SweepPoint | None = None) -> dict:
     """What a sweep keeps of a point (small and picklable, for the parent process): the
     hookload, WOB, surface torque (SI), the pumps, whether the AOTs acted, the warning
     codes, ``lockup`` (the string needs a push or has no static solution) and
-    ``not_converged`` kept apart, with the MD of the first of each."""
+    ``not_converged`` kept apart, with the MD of the first of each; ``aot_solve`` how the
+    answer with the AOTs was obtained (``solved``, ``interpolated`` by the reduced sweep;
+    empty without the AOTs)."""
     def first_md(code):
         for w in result.warnings:
             if w.code == code:
@@ -228,7 +244,9 @@ def point_summary(result, point: SweepPoint | None = None) -> dict:
            "hookload_without_aot_N": float(result.base.hookload),
            "lockup": bool(result.locked_up), "lockup_md_m": first_md("lockup"),
            "not_converged": bool(result.not_converged),
-           "not_converged_md_m": first_md("not_converged"), "warnings": ";".join(codes)}
+           "not_converged_md_m": first_md("not_converged"), "warnings": ";".join(codes),
+           "aot_solve": getattr(result, "aot_solve", "solved")
+           if result.with_aot is not None else ""}
     if point is not None and point.label is not None:
         out["label"] = point.label
     return out
@@ -286,7 +304,8 @@ def _pinned_environment():
 
 def sweep(case, points: Iterable[SweepPoint], *, workers: int | None = None,
           scheduler=None, progress: Callable[[int, int], None] | None = None,
-          reduce: Callable | None = point_summary, warm: bool = True) -> list:
+          reduce: Callable | None = point_summary, warm: bool = True,
+          aot_sweep: str = "exact", reduction=None) -> list:
     """Run every point of ``points`` on ``case``; the answers in the order given.
 
     Parameters
@@ -307,6 +326,14 @@ def sweep(case, points: Iterable[SweepPoint], *, workers: int | None = None,
         :class:`~aotdrag.model.Result` (in this process only: it holds the mesh).
     warm : bool
         Continuation (warm starts from the neighbour); False runs every point cold.
+    aot_sweep : {"exact", "reduced"}
+        ``exact``: the AOT model solved at every point. ``reduced``: along each curve (the
+        points that differ in bit depth only) solved where an error estimate asks for it
+        and predicted between (:mod:`aotdrag.sweep_reduced`; each answer's ``aot_solve``
+        says which); a curve is never split over processes, so the answers do not depend
+        on ``workers``.
+    reduction : :class:`aotdrag.sweep_reduced.Reduction`, optional
+        Tolerance of the reduced sweep (default :data:`~aotdrag.sweep_reduced.REDUCTION`).
     """
     pts = [p if isinstance(p, SweepPoint) else SweepPoint(p) for p in points]
     if not pts:
@@ -315,11 +342,17 @@ def sweep(case, points: Iterable[SweepPoint], *, workers: int | None = None,
         if not isinstance(p.operation, Operation):
             raise InputError(f"a sweep point needs an Operation, got {p.operation!r}",
                              "sweep.points")
+    if aot_sweep not in AOT_SWEEPS:
+        raise InputError(f"aot_sweep must be one of {', '.join(AOT_SWEEPS)}, got "
+                         f"{aot_sweep!r}", "aot_sweep")
     order = neighbour_order(pts)
     total = len(pts)
     out: list = [None] * total
     n_work = default_workers() if workers is None else max(int(workers), 1)
     local = scheduler is None and (n_work == 1 or total < MIN_POINTS_PER_WORKER * n_work)
+    if aot_sweep == "reduced":
+        return _reduced(case, pts, n_work, scheduler, progress, reduce, warm,
+                        reduction or REDUCTION, local or reduce is None)
     if local or reduce is None:
         cont = Continuation(case, warm=warm)
         for done, k in enumerate(order, 1):
@@ -341,6 +374,36 @@ def sweep(case, points: Iterable[SweepPoint], *, workers: int | None = None,
         done += len(chunks[c])
         if progress is not None:
             progress(done, total)
+    return out
+
+
+def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=None):
+    """The reduced sweep of ``points`` (whole curves) with a Continuation per curve."""
+    return reduced_sweep(case, points,
+                         lambda shared: Continuation(case, warm=warm, meshes=shared),
+                         reduction=reduction, reduce=reduce, progress=progress)
+
+
+def _reduced(case, pts, n_work, scheduler, progress, reduce, warm, reduction, local):
+    """:func:`sweep` with ``aot_sweep="reduced"``: here, or whole curves per task (as many
+    tasks as :data:`CHUNKS_PER_WORKER` per worker, the largest curves first)."""
+    if local:
+        return _run_reduced(case, pts, reduce, warm, reduction, progress)
+    n_tasks = CHUNKS_PER_WORKER * (_dask_workers(scheduler, n_work) if scheduler is not None
+                                   else n_work)
+    groups = sorted(curves(pts), key=lambda g: -len(g))
+    tasks_idx: list[list[int]] = [[] for _ in range(min(n_tasks, len(groups)))]
+    for g in groups:             # each curve to the task with the fewest points so far
+        min(tasks_idx, key=len).extend(g)
+    tasks = [(case, [pts[k] for k in idx], reduce, warm, reduction) for idx in tasks_idx]
+    out: list = [None] * len(pts)
+    done = 0
+    for c, answers in map_tasks(_run_reduced, tasks, workers=n_work, scheduler=scheduler):
+        for k, a in zip(tasks_idx[c], answers):
+            out[k] = a
+        done += len(tasks_idx[c])
+        if progress is not None:
+            progress(done, len(pts))
     return out
 
 

@@ -16,11 +16,16 @@ BROOMSTICK_MODES = ("trip_in", "trip_out", "rotate_off_bottom")
 #: With the slide curve (on bottom at the case's WOB and ROP).
 WITH_SLIDE = BROOMSTICK_MODES + ("slide",)
 COLUMNS = ["bit_depth_m", "mode", "friction_factor", "aot", "pumps", "hookload_N",
-           "surface_torque_N_m", "wob_N", "lockup", "not_converged", "warnings"]
+           "surface_torque_N_m", "wob_N", "lockup", "not_converged", "warnings", "aot_solve"]
+#: The default ``aot_sweep`` of a broomstick: the reduced sweep (docs/sweep.md: within its
+#: tolerance of the exact one at every point of the issue-24 lateral, a fraction of the
+#: solves).
+AOT_SWEEP = "reduced"
 
 
 def broomstick(case, depths, modes=BROOMSTICK_MODES, friction_factors=(None,), progress=None,
-               aot=False, slide_wob=None, workers=None, scheduler=None):
+               aot=False, slide_wob=None, workers=None, scheduler=None, aot_sweep=AOT_SWEEP,
+               reduction=None):
     """Hookload and surface torque versus bit depth ("broomstick" chart).
 
     For each friction factor (a multiplier of every section's friction; None = as given)
@@ -32,6 +37,12 @@ def broomstick(case, depths, modes=BROOMSTICK_MODES, friction_factors=(None,), p
     Dask cluster ``scheduler``, ``workers`` processes). ``pumps`` is that mode's
     (:attr:`~aotdrag.tnd.operations.Operation.pumps_on`: off on trips unless the case says
     so): with the pumps off an AOT does nothing, so a trip has no AOT rows by default.
+    ``aot_sweep``: ``reduced`` (default) solves the AOT model along each curve where the
+    error estimate of :mod:`aotdrag.sweep_reduced` asks for it and predicts the depths
+    between within ``reduction`` (a :class:`~aotdrag.sweep_reduced.Reduction`, default
+    its :data:`~aotdrag.sweep_reduced.REDUCTION`); ``exact`` solves every AOT row.
+    ``aot_solve`` says of each AOT row which it was (``solved``, ``interpolated``; empty
+    on the rows without the AOTs).
 
     ``lockup`` marks the points where the string locks up: the rig would have to push
     (top tension < 0: the hookload shown is what the model says, not what happens) or the
@@ -46,7 +57,8 @@ def broomstick(case, depths, modes=BROOMSTICK_MODES, friction_factors=(None,), p
 
     Returns a pandas DataFrame with columns bit_depth_m, mode, friction_factor, aot,
     pumps, hookload_N, surface_torque_N_m, wob_N (NaN where the stiff string locks up),
-    lockup, not_converged, warnings. ``progress(k, total)`` is called as points finish.
+    lockup, not_converged, warnings, aot_solve. ``progress(k, total)`` is called as points
+    finish.
     """
     depths = np.asarray(depths, dtype=float)
     points = _aot_points(case, depths, modes, friction_factors, slide_wob) \
@@ -64,8 +76,8 @@ def broomstick(case, depths, modes=BROOMSTICK_MODES, friction_factors=(None,), p
     def aot_progress(k, _):
         if progress is not None:
             progress(n_base + k, total)
-    return pd.concat([frame, _with_aot(case, points, aot_progress, workers, scheduler)],
-                     ignore_index=True)
+    return pd.concat([frame, _with_aot(case, points, aot_progress, workers, scheduler,
+                                       aot_sweep, reduction)], ignore_index=True)
 
 
 def flags(frame) -> list[dict]:
@@ -106,10 +118,11 @@ def _aot_points(case, depths, modes, friction_factors, slide_wob):
             if (op := _op(case, m, d, slide_wob)).pumps_on]
 
 
-def _with_aot(case, points, progress, workers, scheduler):
+def _with_aot(case, points, progress, workers, scheduler, aot_sweep, reduction):
     """Rows with the AOTs on: :func:`aotdrag.sweep.sweep` over ``points``."""
     from ..sweep import sweep
-    rows = sweep(case, points, workers=workers, scheduler=scheduler, progress=progress)
+    rows = sweep(case, points, workers=workers, scheduler=scheduler, progress=progress,
+                 aot_sweep=aot_sweep, reduction=reduction)
     return pd.DataFrame(rows)[COLUMNS]
 
 
@@ -142,15 +155,16 @@ def _without_aot(case, depths, modes, friction_factors, progress, slide_wob):
                     r = static_tnd(c, mesh, op)
                 except stiff.LockupError:
                     # Locked up at this depth: no hookload exists; keep the sweep going.
-                    out.append(row + (np.nan, np.nan, np.nan, True, False, "lockup"))
+                    out.append(row + (np.nan, np.nan, np.nan, True, False, "lockup", ""))
                     continue
                 except stiff.ConvergenceError:
                     # no converged solution: not a lock-up, and said so
-                    out.append(row + (np.nan, np.nan, np.nan, False, True, "not_converged"))
+                    out.append(row + (np.nan, np.nan, np.nan, False, True, "not_converged",
+                                      ""))
                     continue
                 lock = bool(r.tension[0] < 0)
                 out.append(row + (r.hookload, r.surface_torque, r.wob, lock, False,
-                                  "lockup" if lock else ""))
+                                  "lockup" if lock else "", ""))
             done += 1
             if progress is not None:
                 progress(done, total)
