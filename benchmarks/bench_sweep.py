@@ -1,5 +1,6 @@
 """The AOT model across the engineer's sweep (issue 24): a broomstick with the agitator
-against the same broomstick without it, ``run`` with the default model against the paper's,
+(the reduced sweep, the default, and every point solved) against the same broomstick
+without it, ``run`` with the default model against the paper's,
 ``limits`` with the default model, and ``aotdrag batch`` on 1 and 2 Dask workers.
 
 The broomstick is that of the issue: a 6.5 km lateral in 8 1/2 in hole with an agitator
@@ -46,26 +47,65 @@ def _kw(**kw):
     return {k: v for k, v in kw.items() if k in params}
 
 
-def bench_broomstick(n_depths=None, workers=None, factors=(0.8, 1.0, 1.2)):
+def bench_broomstick(n_depths=None, workers=None, factors=(0.8, 1.0, 1.2), exact=True):
+    """The issue's broomstick without the agitator, with it by the reduced sweep (the
+    default) and, with ``exact``, with every AOT point solved; side by side in one run.
+    The reduced sweep's error against the exact one at every AOT point, absolute and in
+    units of its tolerance (``aotdrag.sweep_reduced.REDUCTION``)."""
     depths = np.arange(332.0, 6500.0 + 1e-9, 30.0)   # the CLI's: BHA + one step to TD
     if n_depths:
         depths = depths[np.linspace(0, len(depths) - 1, n_depths).round().astype(int)]
     out = {"depths": len(depths), "factors": len(factors), "modes": len(WITH_SLIDE)}
-    for label, active in (("without", False), ("with", True)):
+    runs = [("without", False, "reduced"), ("with", True, "reduced")]
+    if exact:
+        runs.append(("with_exact", True, "exact"))
+    frames = {}
+    for label, active, how in runs:
         c = lateral_case(active=active)
         broomstick(c, depths[-2:], WITH_SLIDE, friction_factors=factors[:1], aot=True,
-                   **_kw(workers=1))          # compile the kernels first
+                   **_kw(workers=1, aot_sweep="exact"))          # compile the kernels first
         t = time.perf_counter()
         f = broomstick(c, depths, WITH_SLIDE, friction_factors=factors, aot=True,
-                       **_kw(workers=workers))
+                       **_kw(workers=workers, aot_sweep=how))
         out[f"{label}_s"] = time.perf_counter() - t
+        frames[label] = f
         if active:
             a = f[f["aot"]]
-            out["aot_points"] = len(a)
-            out["lockup_points"] = int(a["lockup"].sum())
+            out[f"{label}_aot_points"] = len(a)
+            out[f"{label}_lockup_points"] = int(a["lockup"].sum())
             if "not_converged" in a.columns:
-                out["not_converged_points"] = int(a["not_converged"].sum())
+                out[f"{label}_not_converged_points"] = int(a["not_converged"].sum())
+            if "aot_solve" in a.columns:
+                out[f"{label}_solved_points"] = int((a["aot_solve"] == "solved").sum())
     out["ratio"] = out["with_s"] / out["without_s"]
+    if exact:
+        out["ratio_exact"] = out["with_exact_s"] / out["without_s"]
+        out.update(_reduced_error(frames["with"], frames["with_exact"]))
+    return out
+
+
+def _reduced_error(reduced, exact):
+    """Largest differences of the reduced broomstick's AOT rows from the exact one's
+    (hookload, WOB in N; torque in N m; each also over its tolerance) and how many rows'
+    flags and codes differ."""
+    from aotdrag.sweep_reduced import REDUCTION as R
+    key = ["bit_depth_m", "mode", "friction_factor"]
+    a = reduced[reduced["aot"]].set_index(key).sort_index()
+    b = exact[exact["aot"]].set_index(key).sort_index()
+    base = exact[~exact["aot"]].set_index(key).sort_index().reindex(b.index)
+    gain_f = (b["hookload_N"] - base["hookload_N"]).to_numpy(float)
+    gain_t = (b["surface_torque_N_m"] - base["surface_torque_N_m"]).to_numpy(float)
+    tol_f = np.array([R.force(g) for g in gain_f])
+    tol_t = np.array([R.torque(g) for g in gain_t])
+    out = {}
+    for col, tol in (("hookload_N", tol_f), ("wob_N", tol_f), ("surface_torque_N_m", tol_t)):
+        err = np.abs(a[col].to_numpy(float) - b[col].to_numpy(float))
+        err = np.where(np.isnan(err), 0.0, err)
+        out[f"max_error_{col}"] = float(err.max())
+        out[f"max_error_over_tol_{col}"] = float(np.max(err / tol))
+    out["flag_rows_differing"] = int(((a["lockup"] != b["lockup"])
+                                      | (a["not_converged"] != b["not_converged"])).sum())
+    out["code_rows_differing"] = int((a["warnings"] != b["warnings"]).sum())
     return out
 
 
@@ -116,9 +156,11 @@ def main():
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--passes", type=int, default=None)
     ap.add_argument("--lateral", action="store_true")
+    ap.add_argument("--no-exact", action="store_true",
+                    help="broomstick: skip the exact (every point solved) sweep")
     a = ap.parse_args()
     if a.what == "broomstick":
-        res = bench_broomstick(a.depths, a.workers)
+        res = bench_broomstick(a.depths, a.workers, exact=not a.no_exact)
     elif a.what == "run":
         res = bench_run(a.cases)
     elif a.what == "limits":

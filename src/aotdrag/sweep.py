@@ -68,6 +68,9 @@ PINNED_THREADS = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
 #: (and keeps the cold answer, a single run's): the solve did not converge, or a model fell
 #: back to a cruder one.
 RETRY_COLD = frozenset({"not_converged", "aot_model_fallback"})
+#: How much farther than a start from above a start from a deeper point counts
+#: (:meth:`Continuation.run`: the nearest start).
+DEEPER_START = 2.0
 #: Chunks per worker: more chunks balance the load and refresh the progress more often;
 #: fewer keep more neighbours together for continuation.
 CHUNKS_PER_WORKER = 2
@@ -175,8 +178,14 @@ class Continuation:
         def pick(entries):
             if not entries:
                 return None
-            return min(entries, key=lambda e: (abs(e[0] - op.bit_depth),
-                                               abs(e[1] - op.wob)))[2]
+            # a start from a deeper string counts as DEEPER_START times as far: moved up
+            # (the string shortened) the frequency-domain solve often does not converge
+            # where the start from above does (issue-24 lateral and the reduced sweep's
+            # tests: 4 of 4 such failures were starts from below, each 2-4 s before
+            # giving up)
+            return min(entries, key=lambda e: (
+                abs(e[0] - op.bit_depth) * (DEEPER_START if e[0] > op.bit_depth else 1.0),
+                abs(e[1] - op.wob)))[2]
         start = pick(self._starts.get((factor, op.mode, op.pumps_on)))
         if start is None:
             others = [e for (f, m, p), v in self._starts.items()
@@ -242,6 +251,7 @@ def point_summary(result, point: SweepPoint | None = None) -> dict:
            "hookload_N": float(result.hookload), "surface_torque_N_m":
            float(result.surface_torque), "wob_N": float(result.wob),
            "hookload_without_aot_N": float(result.base.hookload),
+           "surface_torque_without_aot_N_m": float(result.base.surface_torque),
            "lockup": bool(result.locked_up), "lockup_md_m": first_md("lockup"),
            "not_converged": bool(result.not_converged),
            "not_converged_md_m": first_md("not_converged"), "warnings": ";".join(codes),

@@ -44,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import model
+from .aot.models import COUPLED_MODELS
 from .errors import InputError
 
 __all__ = ["AOT_SWEEPS", "REDUCTION", "Reduction", "curve_key", "curves", "predict", "reduced_sweep",
@@ -63,10 +64,12 @@ class Reduction:
     torque_N_m : the surface torque tolerance is at least this, N m.
     spacing_m : bit-depth spacing of the first solves along a curve, m.
     reflection : a solved depth whose AOT displacement amplitude in the top quarter of the
-        string reaches this fraction of its largest is *resonant* where the AOTs act (the
-        tools' wave comes back from the top of the string: a standing wave, whose answer
-        varies on the scale of one bit-depth step); every depth next to a resonant one is
-        solved.
+        string reaches this fraction of its largest is *resonant* where the AOTs act, for a
+        coupled model (one that solves the string's axial response): the tools' wave comes
+        back from the top of the string, a standing wave whose answer varies on the scale
+        of one bit-depth step. Every depth next to a resonant one is solved.
+    accept : an interval is accepted when the surpluses of its ends are within this
+        fraction of the tolerance (a safety factor on the estimate).
 
     A predicted point agrees with its full solve within ``max(relative * |gain|, floor)``
     (estimated: the surplus test of the module docstring).
@@ -77,6 +80,7 @@ class Reduction:
     torque_N_m: float = 100.0
     spacing_m: float = 240.0
     reflection: float = 0.02
+    accept: float = 0.5
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -196,7 +200,9 @@ def _record(result) -> _Solved:
     qa, za = _factor(w.mu_axial, ra)
     qt, zt = _factor(w.mu_tangential, rt)
     u = np.asarray(w.extra.get("U", np.zeros(mesh.n)), float)
-    rec.reflection = reflection(mesh, u)
+    # only a model that solves the string's axial response has a wave to reflect; the zone
+    # models' profile (Eq. 6 and the like) covering the whole string is no standing wave
+    rec.reflection = reflection(mesh, u) if result.case.aot_model in COUPLED_MODELS else 0.0
     rec.s = (mesh.bit_depth - mesh.md_e)[::-1].copy()
     rec.factors = tuple(a[::-1].copy() for a in (qa, za, qt, zt, u))
     rec.usable = True
@@ -333,13 +339,20 @@ class _Curve:
         for a, b in zip(order, order[1:]):
             if b - a < 2:
                 continue
+            x, y = self.solved[a], self.solved[b]
+            if not (x.usable and y.usable) or self._resonant(x) or self._resonant(y):
+                # every depth between is solved: in one round, in depth order, each
+                # continuing from the one before (a bisection would start each from
+                # farther away)
+                out.update(range(a + 1, b))
+                continue
             if not self._alike(a, b):
-                out.add((a + b) // 2)
+                out.add((a + b) // 2)      # where the codes change: found by bisection
                 continue
             est = [self.surplus[p][1] for p in (a, b)
                    if p in self.surplus and self.surplus[p][0] == self._neighbours(p)
                    and self.surplus[p][1] is not None]
-            if not est or max(est) > 1.0:
+            if not est or max(est) > self.reduction.accept:
                 out.add((a + b) // 2)
         return out
 

@@ -42,6 +42,10 @@ def broomstick(
         "--workers", help="Processes for the AOT points (default: every core).")] = None,
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", help="Dask scheduler address: run the AOT points there.")] = None,
+    aot_sweep: Annotated[str, typer.Option(
+        "--aot-sweep", help="reduced: solve the AOT model where an error estimate asks and "
+                            "interpolate between (column aot_solve; docs/sweep.md); exact: "
+                            "solve every AOT point.")] = "reduced",
     units: Units = "si",
     set_: Set = None,
 ):
@@ -53,7 +57,7 @@ def broomstick(
     staged = output_dir(out_dir, "broomstick")   # checked before any work
     with staged:
         frame, c, n, factors = _sweep(case, start, stop, step, ff, set_, slide, aot,
-                                      workers, scheduler)
+                                      workers, scheduler, aot_sweep)
         write_frame(staged.path / "broomstick.csv", frame)
         write_workbook(staged.path / "broomstick.xlsx", broomstick_sheets(frame, units))
         plots.save(plots.broomstick(frame, units, title=c.name,
@@ -92,9 +96,13 @@ def flag_lines(frame, n, several_factors):
 
 
 def _sweep(case, start, stop, step, ff, set_, slide=True, aot=True, workers=None,
-           scheduler=None):
+           scheduler=None, aot_sweep="reduced"):
     from ..analysis.broomstick import BROOMSTICK_MODES, WITH_SLIDE
     from ..analysis.broomstick import broomstick as sweep
+    from ..sweep_reduced import AOT_SWEEPS
+    if aot_sweep not in AOT_SWEEPS:
+        raise InputError(f"--aot-sweep must be one of {', '.join(AOT_SWEEPS)}, got "
+                         f"{aot_sweep!r}", "--aot-sweep")
     c = load(case, overrides(sets=set_))
     b = c.broomstick or {}
     lo = quantity(start, "length", "--from") if start is not None else (
@@ -132,7 +140,7 @@ def _sweep(case, start, stop, step, ff, set_, slide=True, aot=True, workers=None
     with Reporter("broomstick", "points") as rep:
         frame = sweep(c, depths, WITH_SLIDE if slide else BROOMSTICK_MODES,
                       friction_factors=factors, aot=aot, progress=rep.update,
-                      workers=workers, scheduler=scheduler)
+                      workers=workers, scheduler=scheduler, aot_sweep=aot_sweep)
     if start_warning is not None:   # on the rows of the first depth, in the CSV
         first = np.isclose(frame["bit_depth_m"].to_numpy(float), depths[0])
         frame.loc[first, "warnings"] = [f"{w};{START_IN_BHA}" if isinstance(w, str) and w
