@@ -90,15 +90,15 @@ def errors(reduced, exact, reduction=REDUCTION):
 
 
 FAMILY = {
-    "lateral, one tool": dict(),
-    "tangent, one tool": dict(inc=60.0, build=4.0, lateral=700.0, mu_open=0.35),
-    "long build, two tools": dict(kop=200.0, build=2.0, lateral=400.0,
-                                  tools=((90.0, 12.0), (450.0, 18.0))),
-    "low friction, far tool": dict(mu_open=0.18, tools=((400.0, 20.0),)),
+    "lateral, one tool": {},
+    "tangent, one tool": {"inc": 60.0, "build": 4.0, "lateral": 700.0, "mu_open": 0.35},
+    "long build, two tools": {"kop": 200.0, "build": 2.0, "lateral": 400.0,
+                              "tools": ((90.0, 12.0), (450.0, 18.0))},
+    "low friction, far tool": {"mu_open": 0.18, "tools": ((400.0, 20.0),)},
     # a weak, slow tool in rough hole: Eq. 11's zone depends on the contact force, so the
     # AOT's friction change moves with the depth (the others: a zone of the whole string)
-    "quasi-static zone": dict(tools=((120.0, 4.0),), frequency=8.0, mu_open=0.4, build=5.0,
-                              lateral=300.0),
+    "quasi-static zone": {"tools": ((120.0, 4.0),), "frequency": 8.0, "mu_open": 0.4,
+                          "build": 5.0, "lateral": 300.0},
 }
 
 
@@ -114,7 +114,7 @@ def family_sweep(request):
 def test_reduced_agrees_with_exact_within_its_tolerance_with_the_same_flags(family_sweep):
     """Every point within the tolerance of the exact sweep; lock-up, non-convergence and
     every warning code the same; a real share of the points interpolated."""
-    case, pts, exact, reduced = family_sweep
+    _, pts, exact, reduced = family_sweep
     err = errors(reduced, exact)
     assert err.max() <= 1.0, (err.max(), pts[int(err.argmax())].operation)
     for r, x in zip(reduced, exact):

@@ -17,6 +17,12 @@ changes where the iterations begin, not where they end: a point's answer does no
 on the order of the sweep beyond the solver tolerance (``tests/test_sweep.py``: forward,
 reversed, shuffled and single points).
 
+Reduced (``aot_sweep="reduced"``, :mod:`aotdrag.sweep_reduced`, ``docs/sweep.md``): along
+each curve (the points that differ in bit depth only) the AOT model is solved where an
+a-posteriori error estimate asks for it and the depths between get the T&D with the AOTs'
+friction change interpolated; each answer says which (``aot_solve``). A curve is never
+split over processes, and each continues from its own solves only.
+
 Parallel: the points in neighbour order are cut into contiguous chunks (so continuation
 still works inside a chunk), run in ``spawn`` processes (one per core by default) with
 numba and BLAS pinned to one thread each (nothing oversubscribes), or on a Dask cluster
@@ -68,9 +74,12 @@ PINNED_THREADS = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
 #: (and keeps the cold answer, a single run's): the solve did not converge, or a model fell
 #: back to a cruder one.
 RETRY_COLD = frozenset({"not_converged", "aot_model_fallback"})
-#: How much farther than a start from above a start from a deeper point counts
-#: (:meth:`Continuation.run`: the nearest start).
-DEEPER_START = 2.0
+#: Warm starts a curve of the reduced sweep keeps: all its solves (a refinement's depth
+#: starts from the nearest solve above it, however old).
+REDUCED_STARTS = 100_000
+#: Bit depths whose mesh the reduced sweep keeps (its rounds come back to a depth: the
+#: surplus of a solve, the points between; ~1.4 MB a mesh of 6,500 elements).
+REDUCED_MESHES = 48
 #: Chunks per worker: more chunks balance the load and refresh the progress more often;
 #: fewer keep more neighbours together for continuation.
 CHUNKS_PER_WORKER = 2
@@ -126,6 +135,7 @@ class Continuation:
 
     ``run(operation, friction_factor=None)`` returns the :class:`aotdrag.model.Result`.
     ``warm=False`` switches the warm starts off (each point cold, as a single run).
+    ``starts``: warm starts kept per mode and factor (default :attr:`STARTS`).
     ``meshes``: another Continuation of the same case whose per-factor cases and per-depth
     meshes this one shares (its warm starts stay its own: the reduced sweep's curves,
     :mod:`aotdrag.sweep_reduced`, each continue on their own and build each mesh once).
@@ -137,8 +147,13 @@ class Continuation:
     #: nearest; a root finder's bracket stays within them).
     STARTS = 16
 
-    def __init__(self, case, warm: bool = True, meshes: Continuation | None = None):
+    def __init__(self, case, warm: bool = True, meshes: Continuation | None = None,
+                 starts: int | None = None):
         self.case = case
+        if starts is not None:          # warm starts kept per mode and factor
+            self.STARTS = int(starts)
+        if meshes is not None:          # the cache is the other's: so is its size
+            self.MESHES = meshes.MESHES
         self.warm = bool(warm) and _takes_warm_start()
         self._cases: dict = {} if meshes is None else meshes._cases
         self._starts: dict = {}    # (factor, mode) -> [(bit_depth, wob, warm_start)]
@@ -178,14 +193,14 @@ class Continuation:
         def pick(entries):
             if not entries:
                 return None
-            # a start from a deeper string counts as DEEPER_START times as far: moved up
-            # (the string shortened) the frequency-domain solve often does not converge
-            # where the start from above does (issue-24 lateral and the reduced sweep's
-            # tests: 4 of 4 such failures were starts from below, each 2-4 s before
-            # giving up)
-            return min(entries, key=lambda e: (
-                abs(e[0] - op.bit_depth) * (DEEPER_START if e[0] > op.bit_depth else 1.0),
-                abs(e[1] - op.wob)))[2]
+            # from above when there is a start above: moved up (the string shortened) the
+            # frequency-domain solve is slow or does not converge where the start from
+            # above is quick (issue-24 lateral, slide: from 30-60 m below 0.9-2.2 s a point,
+            # from 60-240 m above 0.13-0.29 s; 4 of 4 non-convergences seen were starts
+            # from below)
+            return min(entries, key=lambda e: (e[0] > op.bit_depth + 1e-9,
+                                               abs(e[0] - op.bit_depth),
+                                               abs(e[1] - op.wob)))[2]
         start = pick(self._starts.get((factor, op.mode, op.pumps_on)))
         if start is None:
             others = [e for (f, m, p), v in self._starts.items()
@@ -389,8 +404,12 @@ def sweep(case, points: Iterable[SweepPoint], *, workers: int | None = None,
 
 def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=None):
     """The reduced sweep of ``points`` (whole curves) with a Continuation per curve."""
-    return reduced_sweep(case, points,
-                         lambda shared: Continuation(case, warm=warm, meshes=shared),
+    def continuation(shared):
+        cont = Continuation(case, warm=warm, meshes=shared, starts=REDUCED_STARTS)
+        if shared is None:
+            cont.MESHES = REDUCED_MESHES
+        return cont
+    return reduced_sweep(case, points, continuation,
                          reduction=reduction, reduce=reduce, progress=progress)
 
 

@@ -37,6 +37,7 @@ curves, or on how the curves are split over processes.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -336,7 +337,7 @@ class _Curve:
         """Middle depths of the intervals the tolerance or the codes do not accept."""
         order = self.order()
         out = set()
-        for a, b in zip(order, order[1:]):
+        for a, b in itertools.pairwise(order):
             if b - a < 2:
                 continue
             x, y = self.solved[a], self.solved[b]
@@ -368,7 +369,7 @@ class _Curve:
         from another interval."""
         order = self.order()
         out = []
-        for a, b in zip(order, order[1:]):
+        for a, b in itertools.pairwise(order):
             for p in range(a + 1, b):
                 if self.predicted.get(p, (None,))[0] != (a, b):
                     out.append((p, a, b))
