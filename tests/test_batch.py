@@ -54,6 +54,15 @@ def test_batch_table_is_the_commands_one_by_one(cases, tmp_path):
         assert len(b) == len(ref)
         np.testing.assert_allclose(np.sort(b["hookload_N"].to_numpy(float)),
                                    np.sort(ref["hookload_N"].to_numpy(float)), rtol=1e-12)
+        # each AOT row says how its AOT answer was had, as the broomstick's own CSV does
+        assert run["aot_solve"] == "solved"
+        key = ["bit_depth_m", "mode", "friction_factor", "aot"]
+        both = b.merge(ref, on=key, suffixes=("", "_ref"))
+        assert len(both) == len(ref)
+        assert (both["aot_solve"].fillna("") == both["aot_solve_ref"].fillna("")).all()
+        assert set(both.loc[both["aot"].astype(bool), "aot_solve"]) <= {"solved",
+                                                                        "interpolated"}
+        assert (both.loc[~both["aot"].astype(bool), "aot_solve"].fillna("") == "").all()
         lim = mine[mine["kind"] == "limits"].iloc[0]
         assert lim["max_wob_N"] > lim["max_wob_without_aot_N"] > 0
 

@@ -36,7 +36,7 @@ PARTS = ".batch-parts"
 COLUMNS = ["case", "case_file", "case_hash", "kind", "bit_depth_m", "mode",
            "friction_factor", "aot", "pumps", "hookload_N", "hookload_without_aot_N",
            "surface_torque_N_m", "wob_N", "lockup", "not_converged", "warnings",
-           "max_wob_N", "max_wob_without_aot_N", "criterion", "limit_md_m", "error"]
+           "aot_solve", "max_wob_N", "max_wob_without_aot_N", "criterion", "limit_md_m", "error"]
 
 
 def case_hash(path) -> str:
@@ -83,7 +83,8 @@ def case_rows(path, depth_step: float = 30.0, friction_factors=None) -> pd.DataF
                  "hookload_without_aot_N": r.base.hookload,
                  "surface_torque_N_m": r.surface_torque, "wob_N": r.wob,
                  "lockup": bool(r.locked_up), "not_converged": bool(r.not_converged),
-                 "warnings": ";".join(sorted({w.code for w in r.warnings}))})
+                 "warnings": ";".join(sorted({w.code for w in r.warnings})),
+                 "aot_solve": "solved" if r.with_aot is not None else None})
     b = case.broomstick or {}
     step = float(b.get("step") or depth_step)
     bha = sum(c.length or 0.0 for c in case.string.components)
@@ -122,7 +123,7 @@ def _typed(frame: pd.DataFrame) -> pd.DataFrame:
     for c in ("aot", "lockup", "not_converged"):
         frame[c] = frame[c].astype("boolean")
     for c in ("case", "case_file", "case_hash", "kind", "mode", "pumps", "warnings",
-              "criterion", "error"):
+              "aot_solve", "criterion", "error"):
         frame[c] = frame[c].astype("string")
     return frame
 
