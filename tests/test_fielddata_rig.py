@@ -300,7 +300,7 @@ def _write_formats(tmp_path):
              for j, (m, u) in enumerate(CH)]
     lf.add_frame("MAIN", channels=tuple(chans), index_type="TIME")
     p = tmp_path / "log.dlis"
-    df.write(str(p))
+    df.write(str(p), output_chunk_size=2**20)   # the default buffer is 4 GiB (10 s)
     out["dlis"] = p
     return out
 
