@@ -29,12 +29,14 @@ run: $(STAMP)
 
 # The browser test drives Debian's chromium (never `playwright install`, which downloads a
 # browser): install it when it is missing and we may (root), as on a clean CI machine.
+# One pytest-xdist worker per core (tests/conftest.py counts them and keeps the files that
+# share an expensive fixture, and the app servers, each on one worker).
 test: $(STAMP)
 	@if [ ! -x /usr/bin/chromium ] && [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 		echo "installing chromium (Debian) for the browser test"; \
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium \
 			>/dev/null; fi
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadgroup
 
 bench: $(STAMP)
 	$(BIN)/python -m pytest benchmarks --benchmark-only -p no:cacheprovider
