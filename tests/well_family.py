@@ -11,6 +11,8 @@ tests take a cheap subset (:data:`CHEAP`).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 #: hole (in), casing ID (in), pipe OD / ID / tool-joint OD (in), pipe mass (kg/m),
@@ -83,7 +85,13 @@ def family(n: int = 22, seed: int = 11, min_hookload: float = 30e3) -> list[tupl
     """``n`` generated wells ``[(name, yaml_text)]`` (seeded: the same on every machine).
 
     Candidates whose slide hookload without the AOT is below ``min_hookload`` (N: locked up
-    or nearly so, where no hookload gain is defined) are replaced by the next draw."""
+    or nearly so, where no hookload gain is defined) are replaced by the next draw. The
+    filter solves every draw (about 2 s for the 22), so the list is made once per process."""
+    return list(_family(n, seed, min_hookload))
+
+
+@functools.lru_cache(maxsize=None)
+def _family(n, seed, min_hookload):
     import aotdrag
     from aotdrag import model
     rng = np.random.default_rng(seed)
@@ -93,7 +101,7 @@ def family(n: int = 22, seed: int = 11, min_hookload: float = 30e3) -> list[tupl
         k += 1
         if model.run(aotdrag.load_case(text)).base.hookload >= min_hookload:
             out.append((name, text))
-    return out
+    return tuple(out)
 
 
 def rotating_family(n: int = 6, seed: int = 21, min_hookload: float = 30e3
@@ -103,7 +111,12 @@ def rotating_family(n: int = 6, seed: int = 21, min_hookload: float = 30e3
     forces, frequencies, WOB, ROP; the first two short, :data:`CHEAP`) with the operation
     ``drill_rotating`` (rotate on bottom) at 40-160 rpm. Seeded; ``family()`` is unchanged
     (its cached references are keyed by its texts). The same hookload filter as
-    :func:`family`, on the rotating case."""
+    :func:`family`, on the rotating case (made once per process, as :func:`family`)."""
+    return list(_rotating_family(n, seed, min_hookload))
+
+
+@functools.lru_cache(maxsize=None)
+def _rotating_family(n, seed, min_hookload):
     import aotdrag
     from aotdrag import model
     rng = np.random.default_rng(seed)
@@ -118,4 +131,4 @@ def rotating_family(n: int = 6, seed: int = 21, min_hookload: float = 30e3
         text = text.replace("name: family-", "name: rotating-", 1)
         if model.run(aotdrag.load_case(text)).base.hookload >= min_hookload:
             out.append((name, text))
-    return out
+    return tuple(out)
