@@ -8,7 +8,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 # Hypothesis in `make test` is derandomised: the same examples on every run and machine
 # (a failure reproduces); `HYPOTHESIS_PROFILE=explore` draws fresh ones.
-from hypothesis import settings  # noqa: E402
+from hypothesis import settings
 
 settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
 settings.register_profile("explore", deadline=None)
@@ -91,5 +91,5 @@ def pytest_sessionfinish(session):
         f.write(f"# session wall {time.monotonic() - _T0:.1f} s, {len(_ROWS)} tests, "
                 f"sum cpu {sum(r[0] for r in _ROWS.values()):.1f} s, "
                 f"sum wall {sum(r[1] for r in _ROWS.values()):.1f} s\ncpu_s\twall_s\ttest\n")
-        for nodeid, (cpu, wall) in sorted(_ROWS.items(), key=lambda kv: -kv[1][0]):
-            f.write(f"{cpu:.2f}\t{wall:.2f}\t{nodeid}\n")
+        f.writelines(f"{cpu:.2f}\t{wall:.2f}\t{nodeid}\n" for nodeid, (cpu, wall)
+                     in sorted(_ROWS.items(), key=lambda kv: -kv[1][0]))

@@ -143,13 +143,15 @@ def test_study_physics_and_second_run_computes_nothing(tmp_path):
     assert sorted(p.name for p in store.glob("part-*.parquet")) == parts
 
 
-def _lock_contender(store, start, hold, log):
-    """Child process: at ``start`` (a shared wall-clock instant) try to take the store; the
-    winner logs its holding interval, a loser the holder named in its error."""
+def _lock_contender(store, ready, hold, log):
+    """Child process: once every contender is there (``ready``, a shared barrier: a start
+    instant fixed before the forks passed before the last fork on a loaded machine, and
+    each process then took the free store in turn) try to take the store; the winner logs
+    its holding interval, a loser the holder named in its error."""
     import time as _time
 
     from aotdrag.study.store import store_lock
-    _time.sleep(max(start - _time.time(), 0.0))
+    ready.wait(60)
     try:
         with store_lock(store):
             t0 = _time.time()
@@ -173,8 +175,8 @@ def test_store_lock_admits_one_process_at_a_time(tmp_path):
     store.mkdir()
     log = tmp_path / "log"
     for _ in range(5):
-        start = time.time() + 0.3
-        procs = [ctx.Process(target=_lock_contender, args=(store, start, 0.15, log))
+        ready = ctx.Barrier(6)
+        procs = [ctx.Process(target=_lock_contender, args=(store, ready, 0.15, log))
                  for _ in range(6)]
         for p in procs:
             p.start()

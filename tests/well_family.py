@@ -90,7 +90,7 @@ def family(n: int = 22, seed: int = 11, min_hookload: float = 30e3) -> list[tupl
     return list(_family(n, seed, min_hookload))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _family(n, seed, min_hookload):
     import aotdrag
     from aotdrag import model
@@ -115,7 +115,7 @@ def rotating_family(n: int = 6, seed: int = 21, min_hookload: float = 30e3
     return list(_rotating_family(n, seed, min_hookload))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _rotating_family(n, seed, min_hookload):
     import aotdrag
     from aotdrag import model
