@@ -18,6 +18,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 # `make test` runs on every core (pytest-xdist, `-n auto --dist loadgroup`). "Every core" is
 # the cores this process may use, as the library's own process pools count them, not
 # psutil's physical cores (xdist's default when psutil is there).
+@pytest.hookimpl(optionalhook=True)       # a venv without pytest-xdist still runs
 def pytest_xdist_auto_num_workers(config):
     if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
         return None          # xdist's own reading of it
