@@ -386,17 +386,28 @@ def sweep(case, points: Iterable[SweepPoint], *, workers: int | None = None,
             if progress is not None:
                 progress(done, total)
         return out
-    if scheduler is not None:
-        n_chunks = CHUNKS_PER_WORKER * _dask_workers(scheduler, n_work)
-    else:
-        n_chunks = CHUNKS_PER_WORKER * n_work
-    chunks = _chunks(order, n_chunks)
+    chunks = _chunks(order, _task_count(scheduler, n_work))
     tasks = [(case, [pts[k] for k in idx], reduce, warm) for idx in chunks]
+    return _gather(_run_chunk, tasks, chunks, total, n_work, scheduler, progress)
+
+
+def _task_count(scheduler, n_work) -> int:
+    """Tasks of a parallel sweep: :data:`CHUNKS_PER_WORKER` per worker (the cluster's, or
+    ``n_work`` local processes)."""
+    return CHUNKS_PER_WORKER * (_dask_workers(scheduler, n_work) if scheduler is not None
+                                else n_work)
+
+
+def _gather(fn, tasks, index_lists, total, n_work, scheduler, progress):
+    """Run ``fn`` over ``tasks`` (:func:`map_tasks`), task c answering the points
+    ``index_lists[c]`` in order; the answers in point order, ``progress(done, total)``
+    as tasks finish."""
+    out: list = [None] * total
     done = 0
-    for c, answers in map_tasks(_run_chunk, tasks, workers=n_work, scheduler=scheduler):
-        for k, a in zip(chunks[c], answers):
+    for c, answers in map_tasks(fn, tasks, workers=n_work, scheduler=scheduler):
+        for k, a in zip(index_lists[c], answers):
             out[k] = a
-        done += len(chunks[c])
+        done += len(index_lists[c])
         if progress is not None:
             progress(done, total)
     return out
@@ -418,22 +429,13 @@ def _reduced(case, pts, n_work, scheduler, progress, reduce, warm, reduction, lo
     tasks as :data:`CHUNKS_PER_WORKER` per worker, the largest curves first)."""
     if local:
         return _run_reduced(case, pts, reduce, warm, reduction, progress)
-    n_tasks = CHUNKS_PER_WORKER * (_dask_workers(scheduler, n_work) if scheduler is not None
-                                   else n_work)
+    n_tasks = _task_count(scheduler, n_work)
     groups = sorted(curves(pts), key=lambda g: -len(g))
     tasks_idx: list[list[int]] = [[] for _ in range(min(n_tasks, len(groups)))]
     for g in groups:             # each curve to the task with the fewest points so far
         min(tasks_idx, key=len).extend(g)
     tasks = [(case, [pts[k] for k in idx], reduce, warm, reduction) for idx in tasks_idx]
-    out: list = [None] * len(pts)
-    done = 0
-    for c, answers in map_tasks(_run_reduced, tasks, workers=n_work, scheduler=scheduler):
-        for k, a in zip(tasks_idx[c], answers):
-            out[k] = a
-        done += len(tasks_idx[c])
-        if progress is not None:
-            progress(done, len(pts))
-    return out
+    return _gather(_run_reduced, tasks, tasks_idx, len(pts), n_work, scheduler, progress)
 
 
 def map_tasks(fn: Callable, tasks: Sequence[tuple], *, workers: int | None = None,

@@ -270,6 +270,15 @@ def predict(case, operation, mesh, lo: _Solved, hi: _Solved):
                                    aot_warnings=near.aot_warnings, displacement=u)
 
 
+def _predict_at(curve, p, a, b):
+    """:func:`predict` at point ``p`` of ``curve`` between its solved points ``a`` and
+    ``b``, on that depth's mesh and friction factor's case."""
+    pt = curve.point(p)
+    mesh = curve.cont.mesh_at(pt.operation.bit_depth, pt.friction_factor)
+    return predict(curve.cont.case_at(pt.friction_factor), pt.operation, mesh,
+                   curve.solved[a], curve.solved[b])
+
+
 class _Curve:
     """One curve's state: its depths, the solves and predictions so far."""
 
@@ -426,10 +435,7 @@ def reduced_sweep(case, points: Sequence, continuation: Callable, *,
                       for p, a, b in c.stencils())
         for _, j, p, a, b in jobs:
             c = state[j]
-            pt = c.point(p)
-            mesh = c.cont.mesh_at(pt.operation.bit_depth, pt.friction_factor)
-            pred = predict(c.cont.case_at(pt.friction_factor), pt.operation, mesh,
-                           c.solved[a], c.solved[b])
+            pred = _predict_at(c, p, a, b)
             c.surplus[p] = ((a, b), reduction.excess(pred, c.solved[p]))
         todo = {id(c): c.refine() for c in state}
         if any(todo.values()):
@@ -440,10 +446,7 @@ def reduced_sweep(case, points: Sequence, continuation: Callable, *,
         todo = {}
         for _, j, p, a, b in jobs:
             c = state[j]
-            pt = c.point(p)
-            mesh = c.cont.mesh_at(pt.operation.bit_depth, pt.friction_factor)
-            res = predict(c.cont.case_at(pt.friction_factor), pt.operation, mesh,
-                          c.solved[a], c.solved[b])
+            res = _predict_at(c, p, a, b)
             if _codes(res) != c.solved[a].codes:
                 todo.setdefault(id(c), set()).add(p)    # its own checks differ: solve it
                 continue
