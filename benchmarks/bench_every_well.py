@@ -157,7 +157,7 @@ def _models(cache, cache_path, name, text, models):
             try:
                 out = measure_model(aotdrag.load_case(text, base_dir=CASE.parent), kind,
                                     opts)
-            except Exception as exc:         # a failure is a result: record it
+            except Exception as exc:  # noqa: BLE001 -- a failure is a result: record it
                 out = {"gain_N": math.nan, "time_s": math.nan,
                        "warnings": [f"error: {type(exc).__name__}: {exc}"]}
             r.update({f"{m}_{k}": v for k, v in out.items()})
@@ -206,7 +206,7 @@ def run(items, cache_path: Path, limit=None, skip=(), enrich_only=False,
         try:
             row = measure(case)
             row["gain_frictionless_N"] = friction_budget(case)
-        except Exception as exc:               # a failure is a result: record it
+        except Exception as exc:  # noqa: BLE001 -- a failure is a result: record it
             row = {"error": f"{type(exc).__name__}: {exc}"}
         cache[name] = {**row, "tags": tags, "text_key": key}
         _save(cache, cache_path)

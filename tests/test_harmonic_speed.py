@@ -4,6 +4,7 @@ law, the Newton matrices against finite differences of the residual and against 
 band assembly, the band LU against LAPACK; and the solvers' convergence flag against the
 residual it claims."""
 
+import itertools
 import math
 import warnings
 
@@ -368,7 +369,7 @@ def test_gain_converges_in_the_aft_sample_count(monkeypatch):
     assert sorted(gains) == [64, 128, 256, 512, 1024]
     ref = gains[1024]
     err = [abs(gains[n] - ref) / abs(ref) for n in (64, 128, 256, 512)]
-    assert all(b < a for a, b in zip(err, err[1:]))           # converging
+    assert all(b < a for a, b in itertools.pairwise(err))     # converging
     assert err[0] > 1e-7                                      # the coarse grid does alias
     monkeypatch.undo()
     assert ha.samples(3, 0.05) == 128
@@ -457,14 +458,12 @@ def test_predictor_tolerance_leaves_the_coupled_gain(monkeypatch):
     """The coupling's predictor pass solved to its loose tolerance instead of the answer's
     (step 1e-4, residual 1e-6 F_e): the coupled hookload of a family well moves by less
     than the coupling's own tolerance."""
-    import sys
-    from pathlib import Path
-    sys.path.insert(0, str(Path(__file__).parent))
+    from well_family import _well
+
     import aotdrag
     from aotdrag import model
-    from aotdrag.aot.models.coupling import COUPLED_TOL
     from aotdrag.aot.models import harmonic as hmodel
-    from well_family import _well
+    from aotdrag.aot.models.coupling import COUPLED_TOL
     _name, text = _well(0, np.random.default_rng(11))           # family-00, short
     case = aotdrag.load_case(text)
     loose = model.run(case)
