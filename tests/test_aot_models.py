@@ -18,8 +18,8 @@ from aotdrag.analysis.validation import compare_depth
 
 @pytest.fixture(scope="module")
 def cheap_wells():
-    wells = family()
-    return [aotdrag.load_case(wells[k][1]) for k in CHEAP]
+    wells = family()    # the frequency-domain model itself (the default hybrid starts from it)
+    return [aotdrag.load_case(wells[k][1]).replace(aot_model="harmonic") for k in CHEAP]
 
 
 @pytest.fixture(scope="module")
@@ -137,8 +137,9 @@ def test_default_model_at_rest_is_continuous_in_the_bit_depth(k):
     beyond the zone's edge (aot.moving_fraction): a 1e-6 m change of the bit depth moves
     the hookload by well under a newton (whole elements switching at a threshold moved it
     by tens of N)."""
-    case = aotdrag.load_case(family()[k][1]).replace(operation={"rop": 0.0})
-    assert case.aot_model == "harmonic" and model.default_harmonics(case.operation) == 1
+    case = aotdrag.load_case(family()[k][1]).replace(operation={"rop": 0.0},
+                                                      aot_model="harmonic")
+    assert model.default_harmonics(case.operation) == 1
     d = case.operation.bit_depth
     for dz in (0.0, 150.0):
         h0, h1 = (model.run(case, bit_depth=d - dz + e).hookload for e in (0.0, 1e-6))
@@ -157,7 +158,7 @@ def test_static_peak_is_flagged_as_outside_what_was_verified(cheap_wells):
                   lambda m: f"{m.group(1)}{{static: {float(m.group(2)) + 0.08:.3f}, "
                   f"dynamic: {m.group(2)}, v0: 0.02 m/s}}", text)
     assert peak != text
-    res = model.run(aotdrag.load_case(peak))
+    res = model.run(aotdrag.load_case(peak).replace(aot_model="harmonic"))
     assert "aot_model_limit" in {w.code for w in res.warnings}
     assert "aot_model_limit" not in {w.code for w in model.run(cheap_wells[0]).warnings}
     assert res.with_aot.hookload > res.base.hookload
@@ -166,7 +167,7 @@ def test_static_peak_is_flagged_as_outside_what_was_verified(cheap_wells):
 def test_several_tools_are_flagged_as_outside_what_was_verified(cheap_wells):
     """Two tools: the RMS combination of their slips was not within 5 % on every two-tool
     well (docs/aot-models.md); the result says so, one tool does not."""
-    case = aotdrag.load_case(family()[9][1])
+    case = aotdrag.load_case(family()[9][1]).replace(aot_model="harmonic")
     tool = next(c for c in case.string.components if c.aot is not None)
     assert "aot_model_limit" not in {w.code for w in model.run(case).warnings}
     text = family()[9][1].replace(
@@ -176,6 +177,35 @@ def test_several_tools_are_flagged_as_outside_what_was_verified(cheap_wells):
         "     aot: {force: 15 klbf, frequency: 20.0 Hz}}\n"
         "  - {name: DP, length: to surface,")
     two = model.run(aotdrag.load_case(text.replace(f"frequency: {tool.aot.frequency:.1f} Hz",
-                                                   "frequency: 16.0 Hz")))
+                                                   "frequency: 16.0 Hz")).replace(
+        aot_model="harmonic"))
     assert len([a for a in two.aot if a.active]) == 2
     assert "aot_model_limit" in {w.code for w in two.warnings}
+
+
+def test_the_default_is_the_hybrid_frequency_domain_where_it_holds_time_domain_elsewhere():
+    """The case default is ``hybrid``: on a one-tool Coulomb slide it is the harmonic
+    model's answer to the last digit and says it solved in the frequency domain; with a
+    second tool it solves in time, says why (``run --json``'s ``aot_model``), carries no
+    model-limit warning, and its gain differs from the harmonic model's RMS rule."""
+    text = family()[9][1]
+    one = aotdrag.load_case(text)
+    assert one.aot_model == "hybrid"
+    res, ref = model.run(one), model.run(one.replace(aot_model="harmonic"))
+    assert res.hookload == ref.hookload and res.wob == ref.wob
+    assert res.to_dict()["aot_model"]["solved_in"] == "frequency"
+    two_text = text.replace(
+        "  - {name: DP, length: to surface,",
+        "  - {name: DP mid, length: 1200 m, od: 4.0 in, id: 3.0 in, linear_mass: 30.26 kg/m}\n"
+        "  - {name: AOT2, length: 3.0 m, od: 4.875 in, id: 2.0 in, linear_mass: 78 kg/m,\n"
+        "     aot: {force: 15 klbf, frequency: 20.0 Hz}}\n"
+        "  - {name: DP, length: to surface,")
+    two = aotdrag.load_case(two_text)
+    res2, ref2 = model.run(two), model.run(two.replace(aot_model="harmonic"))
+    d = res2.to_dict()["aot_model"]
+    assert d["solved_in"] == "time" and d["reasons"] == ["several_tools"]
+    assert "aot_model_limit" not in {w.code for w in res2.warnings}
+    assert "aot_model_limit" in {w.code for w in ref2.warnings}
+    assert res2.with_aot.hookload != ref2.with_aot.hookload
+    assert res2.with_aot.hookload > res2.base.hookload
+    assert "time domain (several tools)" in res2.aot_domain_text

@@ -67,6 +67,10 @@ def _family():
                                            "frequency": "16 Hz"}})
             d["operation"] = {"mode": "slide", "bit_depth": "2900 m",
                               "wob": f"{rng.uniform(5, 20):.1f} klbf", "rop": "15 m/h"}
+            # the tables' round trip, not the AOT model, is under test: a sliding agitator
+            # with Eq. 1's static peak is self-excited (not periodic) in the default
+            # hybrid's time domain, whose last-window statistics move with round-off
+            d["aot_model"] = "harmonic"
         if k == 2:
             d["operation"] = {"mode": "rotate_off_bottom", "bit_depth": "2500 m", "rpm": 80}
         out.append((f"variant{k}", d, {}))

@@ -281,8 +281,8 @@ def test_dynamic_command(tmp_path):
     res = CliRunner().invoke(_app(), ["dynamic", str(path), "--element-length", "4 m",
                                       "--coupled", "0", "--out", str(tmp_path / "o")])
     assert res.exit_code == 0, res.output
-    # the row of the case's AOT model (the default, harmonic) names that model
-    assert "L dynamic" in res.output and "harmonic model (frequency domain" in res.output
+    # the row of the case's AOT model (the default, hybrid) names that model
+    assert "L dynamic" in res.output and "hybrid model (frequency domain" in res.output
     assert "averaged model" not in res.output
     # not a terminal: progress as log lines with the window count and an ETA
     assert "axial dynamics (1 run at most): " in res.output and " windows" in res.output

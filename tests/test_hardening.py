@@ -676,7 +676,7 @@ def test_budget_refuses_what_cannot_finish_and_force_goes_ahead(tmp_path, monkey
 def test_run_says_its_aot_model(tmp_path):
     p = _write(tmp_path, _with_aot(FAMILY[0])[0])
     for setting, expected in (
-            ([], {"kind": "harmonic", "harmonics": 3, "eta": 0.05}),
+            ([], {"kind": "hybrid", "harmonics": 3, "eta": 0.05}),
             (["--set", "aot_model={kind: harmonic, harmonics: 1}"],
              {"kind": "harmonic", "harmonics": 1, "eta": 0.05}),
             (["--set", "aot_model=averaged"], {"kind": "averaged", "profile": "linear",

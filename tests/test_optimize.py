@@ -290,8 +290,8 @@ def test_family_wells_keep_the_string_respect_constraints_and_check_out():
         depth = case.operation.bit_depth
         mass = _mass(case.string, depth)
         o = opt.optimize_position(case, objective="hookload", n=7, rerun=2)
-        assert o.screen is not None and o.aot_model == case.aot_model == "harmonic"
-        assert (o.frame["model"] == "harmonic").sum() >= 2
+        assert o.screen is not None and o.aot_model == case.aot_model == "hybrid"
+        assert (o.frame["model"] == "hybrid").sum() >= 2
         bha = opt.bha_length(case)
         for row in o.frame.to_dict("records"):
             placed = opt.place(case, [row["position_m"]])
@@ -299,7 +299,7 @@ def test_family_wells_keep_the_string_respect_constraints_and_check_out():
             # the same pipe, the tool only changes place
             assert _lengths(placed.string, depth).sum() == pytest.approx(depth, abs=1e-9)
             assert _mass(placed.string, depth) == pytest.approx(mass, abs=1e-6)
-            r = aotdrag.run(placed if row["model"] == "harmonic" else opt.screen_case(placed))
+            r = aotdrag.run(placed if row["model"] == "hybrid" else opt.screen_case(placed))
             assert r.mesh.md[-1] == depth and r.mesh.md[0] == 0.0
             codes = {w.code for w in r.warnings}
             if row["feasible"]:
@@ -308,7 +308,7 @@ def test_family_wells_keep_the_string_respect_constraints_and_check_out():
             elif pd.isna(row["excluded_by"]):
                 assert codes & opt.limit_codes()
         best = o.best
-        assert best["model"] == "harmonic"
+        assert best["model"] == "hybrid"
         assert 150.0 <= best["position_m"] <= 1200.0 and best["position_m"] - 1.5 >= bha
         assert best["inclination_deg"] >= 30.0 - 1e-9
         again = aotdrag.run(opt.place(case, [best["position_m"]]))
@@ -456,7 +456,7 @@ def test_the_optimum_is_the_exhaustive_cold_one_and_the_string_is_kept():
     for case in _cheap():
         before = (case.string, case.operation)
         o = opt.optimize_position(case, n=7)
-        assert o.screen is not None and o.aot_model == "harmonic"
+        assert o.screen is not None and o.aot_model == "hybrid"
         assert (case.string, case.operation) == before
         target = o.target_hookload
         pos = o.frame["position_m"][o.frame["excluded_by"].isna()].to_numpy()

@@ -46,7 +46,8 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
     case, plan = well
     rows = plan.aot_models
     names = [r["model"] for r in rows]
-    assert names == ["averaged", "harmonic (H = 1)", "harmonic (H = 3)",
+    # the three compared models, the case's own (the default, hybrid) and the dynamics
+    assert names == ["averaged", "harmonic (H = 1)", "harmonic (H = 3)", "hybrid",
                      "coupled axial dynamics"]
     dyn = rows[-1]
     cmp_row = plan.dynamic.row
@@ -56,7 +57,7 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
                                               rel=1e-12)
     assert dyn["length_m"] == cmp_row["L_dynamic_m"]
     assert dyn["u_max_m"] == cmp_row["u_max_dynamic_m"]
-    for r, h in zip(rows[:-1], (None, 1, 3)):
+    for r, h in zip(rows[:-1], (None, 1, 3, None)):
         res = _independent(case, r["kind"], h, plan.dynamic.bit_depth)
         gain = res.with_aot.hookload - res.base.hookload
         tool = next(a for a in res.aot if a.active)
@@ -71,7 +72,7 @@ def test_rows_are_model_run_of_each_model_and_differ_from_the_dynamics_row(well)
         assert r["diff_pct"] == pytest.approx(100 * r["diff_N"] / dyn["gain_N"], rel=1e-9)
     # physics: the frequency-domain zone is the dynamics' zone (a finite zone where the
     # dynamics find one) and its gain within 5 % of the coupled dynamics (issue 11)
-    for r in rows[1:3]:
+    for r in rows[1:4]:
         assert abs(r["diff_pct"]) < 5.0, r
         assert r["length_m"] == pytest.approx(dyn["length_m"], rel=0.05)
     # the case's own model (whichever the default is) is the comparison's own run, and the

@@ -127,6 +127,7 @@ def test_warm_start_carries_the_coupled_contact_force_and_lands_on_the_same_poin
     """The next point's first pass starts from the neighbour's coupled contact force
     (SweepStart): its answer equals the cold run's within the coupling tolerance, with no
     more passes; a run warm-started from itself needs no more than two passes."""
+    cheap = cheap.replace(aot_model="harmonic")    # the harmonic model's own warm start
     td = cheap.operation.bit_depth
     op1 = dataclasses.replace(cheap.operation, bit_depth=0.9 * td)
     op2 = dataclasses.replace(cheap.operation, bit_depth=0.9 * td + 30.0)

@@ -6,11 +6,15 @@ the estimate and how to go ahead anyway (``--force`` on ``run`` and ``dynamic``,
 ``AOTDRAG_FORCE=1`` for every command). The estimate counts what drives the cost:
 
 - the T&D mesh: one element per ``element_length`` (and at least one per component);
-- the frequency-domain model (``aot_model: harmonic``): its own grid of
+- the frequency-domain model (``aot_model: harmonic``, and ``hybrid``, the default, which
+  starts from it): its own grid of
   1/(20 H) of the wavelength c/f of the highest harmonic (a sixth of that for H = 1), so
   it grows with the frequency (:func:`aotdrag.aot.models.harmonic.harmonic_grid`);
 - the time-domain dynamics (``aotdrag dynamic``): nodes x steps per window (the explicit
-  step is 0.9 h / c) x windows (at least 4) x runs (1 + the coupled ones).
+  step is 0.9 h / c) x windows (at least 4) x runs (1 + the coupled ones);
+- the ``hybrid`` model's time-domain solve where it is certain beforehand (several tools,
+  Eq. 1's static peak while sliding, the string at rest): the same count on its grid of
+  1/40 of the shortest wavelength, two coupled passes.
 
 The per-element and per-node costs are measured on this project's 2-core machine (case
 study, ``docs/case-file.md``, "Memory and time"); the estimate is an order of magnitude,
@@ -106,7 +110,7 @@ def run_estimate(case) -> Estimate:
     seconds = n * MESH_SECONDS.get(case.model, MESH_SECONDS["stiff"])
     detail = f"{n:,} T&D elements"
     tools = _tools(case)
-    if tools and case.aot_model == "harmonic":
+    if tools and case.aot_model in ("harmonic", "hybrid"):
         harmonics = int(case.aot_options.get("harmonics")
                         or hm.default_harmonics(case.operation))
         per = hm.HARMONIC_ELEMENTS_PER_WAVELENGTH * (hm.DF_REFINEMENT if harmonics == 1
@@ -117,7 +121,27 @@ def run_estimate(case) -> Estimate:
         seconds += nodes * harmonic_seconds(harmonics)
         detail += (f", a frequency-domain grid of {nodes:,.0f} nodes ({harmonics} harmonics "
                    f"at {f:g} Hz)")
+    if tools and case.aot_model == "hybrid" and _time_domain_certain(case, tools):
+        from .aot.models.hybrid import HYBRID_ELEMENTS_PER_WAVELENGTH
+        c_min, c_max = wave_speeds(case)
+        h = c_min / max(t.frequency for t in tools) / HYBRID_ELEMENTS_PER_WAVELENGTH
+        td = case.operation.bit_depth / h
+        steps = c_max / (min(t.frequency for t in tools) * 0.9 * h)
+        memory = max(memory, td * DYNAMIC_BYTES)
+        seconds += td * steps * MIN_WINDOWS * 2 * DYNAMIC_SECONDS
+        detail += f", a time-domain grid of {td:,.0f} nodes x {steps:,.0f} steps per window"
     return Estimate(memory, seconds, detail)
+
+
+def _time_domain_certain(case, tools) -> bool:
+    """The hybrid model solves in time whatever the harmonic solve gives: several tools,
+    the string at rest, or Eq. 1's static peak on a sliding string
+    (:func:`aotdrag.aot.models.hybrid.a_priori_reasons`, read off the case)."""
+    op = case.operation
+    if len(tools) > 1 or (op.axial_speed == 0 and not op.rotary_speed > 0):
+        return True
+    return op.axial_speed != 0 and any(
+        s.mu_s > s.mu_d for s in case.wellbore.sections)
 
 
 def dynamic_estimate(case, element_length: float | None = None, coupled: int = 2,

@@ -152,7 +152,7 @@ class ModelIn(_Strict):
 
 
 class AotModelIn(_Strict):
-    kind: Literal[AOT_MODELS] = "harmonic"
+    kind: Literal[AOT_MODELS] = "hybrid"
     factor: Num | None = None   # uniform: friction multiplier
     profile: Literal["linear", "convex"] = "linear"   # U(x): Eq. 6, or the dynamics' shape
     cut: Literal["balance", "truncate"] = "balance"   # zone cut by the bit or the surface
@@ -190,7 +190,7 @@ class CaseIn(_Strict):
     string: list[ComponentIn]
     operation: OperationIn
     model: ModelIn = ModelIn()
-    aot_model: Literal[AOT_MODELS] | AotModelIn = "harmonic"
+    aot_model: Literal[AOT_MODELS] | AotModelIn = "hybrid"
     broomstick: BroomstickIn | None = None
     limits: LimitsIn | None = None
     rig: RigIn | None = None
@@ -216,7 +216,7 @@ class Case:
     operation: Operation
     model: str = "soft"
     element_length: float = 1.0
-    aot_model: str = "harmonic"
+    aot_model: str = "hybrid"
     aot_options: dict = field(default_factory=dict)
     broomstick: dict | None = None
     source: str | None = None

@@ -137,7 +137,10 @@ class Result:
     ``solved`` (the case's AOT model at this point, :func:`run`) or ``interpolated`` (a
     sweep's reduced model between solved points, :func:`run_with_friction`);
     ``aot_warnings`` the AOT model's and its coupling's own warnings (part of
-    ``warnings``: what a reduced model carries to the points between solves)."""
+    ``warnings``: what a reduced model carries to the points between solves);
+    ``aot_domain`` where the model solved the vibration, for the models that choose
+    (``hybrid``): ``{"domain": "frequency" | "time", "reasons": [...]}`` (the reasons of
+    :func:`aotdrag.aot.models.hybrid.needs_time_domain`), else None."""
 
     case: Case
     mesh: Mesh
@@ -150,6 +153,7 @@ class Result:
     operation: Operation | None = None   # what was run (default: the case's)
     aot_solve: str = "solved"
     aot_warnings: list[ResultWarning] = field(default_factory=list, repr=False)
+    aot_domain: dict | None = None
 
     @property
     def locked_up(self) -> bool:
@@ -173,6 +177,18 @@ class Result:
         return self.tnd.hookload
 
     @property
+    def aot_domain_text(self) -> str:
+        """Where a choosing AOT model (``hybrid``) solved, in words: ``solved in the time
+        domain (several tools, static peak)``; empty for the other models."""
+        d = self.aot_domain
+        if d is None or self.with_aot is None:
+            return ""
+        if d["domain"] == "frequency":
+            return "solved in the frequency domain"
+        why = ", ".join(_REASONS.get(r, r.replace("_", " ")) for r in d["reasons"])
+        return "solved in the time domain" + (f" ({why})" if why else "")
+
+    @property
     def wob(self) -> float:
         return self.tnd.wob
 
@@ -191,6 +207,9 @@ class Result:
         out["tools"] = drillstring.tool_rows(self.mesh.aots, self.case.string.components)
         out["aot_model"] = self.case.aot_model_settings(   # the kind and its settings
             default_harmonics(self.case.operation), HARMONIC_ETA)
+        if self.aot_domain is not None:
+            out["aot_model"]["solved_in"] = self.aot_domain["domain"]
+            out["aot_model"]["reasons"] = list(self.aot_domain["reasons"])
         if self.case.rig is not None:   # what the rig's weight indicator reads
             out.update(sheaves.summary(self.hookload, self.case.rig, self.case.operation.mode))
         if self.case.mud is not None:   # the mud's flow curve and the trip it drags on
@@ -293,7 +312,24 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
                   base_w + checks.check(base, mesh, op.mode, limits),
                   _sweep_start(mesh, coupled.warm_start, f_n_source.contact_force,
                                with_aot.contact_force, is_coupled),
-                  operation=op, aot_warnings=aot_w)
+                  operation=op, aot_warnings=aot_w, aot_domain=_domain(aot.diagnostics))
+
+
+#: The hybrid's reasons to solve in time, as the outputs word them.
+_REASONS = {"static_peak": "Eq. 1's static peak", "several_tools": "several tools",
+            "at_rest": "string at rest", "bit_resonance": "near-bit quarter-wave resonance",
+            "fallback": "frequency-domain solve collapsed",
+            "not_converged": "frequency-domain solve did not converge"}
+
+
+def _domain(diagnostics) -> dict | None:
+    """``Result.aot_domain`` from an AOT model's diagnostics: only a model that chooses
+    between the frequency and the time domain (``hybrid``) reports ``time_domain``."""
+    if "time_domain" not in diagnostics:
+        return None
+    timed = bool(diagnostics["time_domain"])
+    return {"domain": "time" if timed else "frequency",
+            "reasons": tuple(diagnostics.get("reasons", ())) if timed else ()}
 
 
 def run_with_friction(case, operation: Operation, mesh, mu_axial, mu_tangential, *,

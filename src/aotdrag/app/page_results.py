@@ -53,7 +53,8 @@ def results():
     depth_slider(res.case, system)
     st.caption(f"{res.case.operation.mode.replace('_', ' ')} at bit depth "
                f"{ui.fmt(res.mesh.bit_depth, 'length', system, 1)}, {res.tnd.model} string"
-               + (f", AOT model {res.case.aot_model}" if res.with_aot is not None else ""))
+               + (f", AOT model {res.case.aot_model}" if res.with_aot is not None else "")
+               + (f" ({res.aot_domain_text})" if res.aot_domain_text else ""))
     ui.metrics(res)
     st.plotly_chart(charts.profiles(res, system), key="profiles",
                     config={"displaylogo": False, "scrollZoom": True})

@@ -82,7 +82,9 @@ def print_summary(res, units):
                   f"{'surge' if drag.surge_pressure > 0 else 'swab'} pressure at the bit "
                   f"{fmt(abs(drag.surge_pressure), 'pressure', units)}", markup=False)
     if res.with_aot is not None or res.case.has_active_aot:   # pumps off: said below
-        out.print(f"AOT model: {model_label(res.to_dict()['aot_model'])}")
+        where = f"; {res.aot_domain_text}" if res.aot_domain_text else ""
+        out.print(f"AOT model: {model_label(res.to_dict()['aot_model'])}{where}",
+                  markup=False)
     for a in res.aot:
         if not a.active and a.inactive_reason:
             out.print(f"AOT {a.name}: does nothing ({a.inactive_reason})", markup=False)
@@ -97,6 +99,10 @@ def model_label(settings: dict) -> str:
     """One line for an ``aot_model`` entry of ``run --json``: ``harmonic (3 harmonics,
     eta 0.05)``, ``averaged (Eq. 5-11; linear profile, balance cut, shipped constants)``."""
     kind = settings.get("kind")
+    if kind == "hybrid":
+        return (f"hybrid (frequency domain, {settings.get('harmonics')} harmonic"
+                f"{'s' if settings.get('harmonics') != 1 else ''}, eta {settings.get('eta')}; "
+                "in time outside its range)")
     if kind == "harmonic":
         return (f"harmonic (frequency domain, {settings.get('harmonics')} harmonic"
                 f"{'s' if settings.get('harmonics') != 1 else ''}, eta {settings.get('eta')})")

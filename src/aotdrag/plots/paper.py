@@ -122,7 +122,8 @@ def model_name(case) -> str:
     ``harmonic model (frequency domain)``, ``wicks model`` ..."""
     kind = getattr(case, "aot_model", "averaged")
     return {"averaged": "averaged model (Eq. 5-11)",
-            "harmonic": "harmonic model (frequency domain)"}.get(kind, f"{kind} model")
+            "harmonic": "harmonic model (frequency domain)",
+            "hybrid": "hybrid model (frequency or time domain)"}.get(kind, f"{kind} model")
 
 
 def dynamic_tension(comparison, units="si", title=None):

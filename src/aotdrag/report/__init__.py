@@ -296,8 +296,14 @@ def _aot_sentence(plan) -> str:
                        "AOT's force",
              "uniform": "a uniform friction reduction over the whole string",
              "harmonic": "the frequency-domain solution of the axial vibration (no fitted "
-                         "constants)"}
+                         "constants)",
+             "hybrid": "the frequency-domain solution of the axial vibration (no fitted "
+                       "constants), solved in time instead where the frequency domain is "
+                       "outside its verified range (several tools, Eq. 1's static peak, "
+                       "the string at rest, a near-bit quarter-wave resonance)"}
     s = [f"The AOT model is {kinds.get(case.aot_model, case.aot_model)}."]
+    if res.aot_domain_text:
+        s.append(f"Here it {res.aot_domain_text}.")
     for a in res.aot:
         if not a.active:
             s.append(f"{a.name} at {a.md_m:,.0f} m is switched off.")
