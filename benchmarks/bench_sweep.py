@@ -34,10 +34,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import aotdrag
 from aotdrag.analysis.broomstick import WITH_SLIDE, broomstick
 
+#: The AOT model of the benchmarks' cases (``--model``; the package default since
+#: 2026-12-20 is ``hybrid``, which is the harmonic model on these one-tool Coulomb wells).
+MODEL = "hybrid"
+
 
 def lateral_case(active=True, **kw):
     from test_limits_wells import lateral_text
-    return aotdrag.load_case(lateral_text(aot_model="harmonic", aot_active=active, **kw))
+    return aotdrag.load_case(lateral_text(aot_model=MODEL, aot_active=active, **kw))
 
 
 def _kw(**kw):
@@ -117,7 +121,7 @@ def bench_run(n=6, repeats=5):
     for name, text in family(n):
         c = aotdrag.load_case(text)
         times = {}
-        for kind in ("harmonic", "averaged"):
+        for kind in (MODEL, "averaged"):
             ck = c.replace(aot_model=kind)
             model.run(ck)
             ts = []
@@ -126,9 +130,9 @@ def bench_run(n=6, repeats=5):
                 model.run(ck)
                 ts.append(time.perf_counter() - t)
             times[kind] = min(ts)
-        rows.append({"well": name, "default_ms": 1e3 * times["harmonic"],
+        rows.append({"well": name, "default_ms": 1e3 * times[MODEL],
                      "averaged_ms": 1e3 * times["averaged"],
-                     "ratio": times["harmonic"] / times["averaged"]})
+                     "ratio": times[MODEL] / times["averaged"]})
     return rows
 
 
@@ -139,7 +143,7 @@ def bench_limits(n_cases=2):
     from aotdrag.analysis import limits as L
     rows = []
     for kw in lfamily(n_cases):
-        c = lateral(**{**kw, "aot_model": "harmonic"})
+        c = lateral(**{**kw, "aot_model": MODEL})
         t = time.perf_counter()
         res = L.limits(c)
         rows.append({"case": c.name, "time_s": time.perf_counter() - t,
@@ -158,7 +162,9 @@ def main():
     ap.add_argument("--lateral", action="store_true")
     ap.add_argument("--no-exact", action="store_true",
                     help="broomstick: skip the exact (every point solved) sweep")
+    ap.add_argument("--model", default=MODEL, help="the cases' AOT model (default hybrid)")
     a = ap.parse_args()
+    globals()["MODEL"] = a.model
     if a.what == "broomstick":
         res = bench_broomstick(a.depths, a.workers, exact=not a.no_exact)
     elif a.what == "run":
@@ -210,7 +216,7 @@ def bench_settle(n_depths=12, passes=None, lateral=False):
     texts = [t for _, t in family(6)]
     if lateral:
         from test_limits_wells import lateral_text
-        texts = [lateral_text(aot_model="harmonic")]
+        texts = [lateral_text(aot_model=MODEL)]
     for text in texts:
         c = aotdrag.load_case(text)
         if hasattr(c.operation, "pumps"):       # today's main runs every mode "pumps on"
