@@ -20,7 +20,7 @@ from aotdrag.errors import InputError
 EXAMPLES = Path(aotdrag.__file__).parent / "examples"
 VOID = {"meta", "img", "br", "hr", "link", "input", "source", "col", "wbr"}
 CASE_STUDY_FIGURES = ["weight_transfer", "trajectory", "profiles", "operations", "broomstick", "slide_aot",
-                      "aot_friction", "fig11", "fig12b", "fig13"]
+                      "aot_friction", "aot_accuracy", "fig11", "fig12b", "fig13"]
 
 
 class _Checker(HTMLParser):
@@ -85,7 +85,7 @@ def test_case_study_report_sections_in_order(case_study):
     # contents first, then limits and warnings, then inputs ... glossary, versions
     assert p.h2[0] == "Contents" and p.h2[1] == "Limits and warnings"
     order = ["Limits and warnings", "Inputs", "Results", "Broomstick", "The AOT",
-             "Case study: the paper's Figs. 11–13", "Glossary", "Model and constants"]
+             "The AOT models against the coupled dynamics", "Case study: the paper's Figs. 11–13", "Glossary", "Model and constants"]
     assert [h for h in p.h2 if h in order] == order
     assert set(p.links) <= p.ids and len(p.links) >= len(order)   # contents links resolve
     assert rep.figures == CASE_STUDY_FIGURES
@@ -121,6 +121,32 @@ def test_case_study_report_content(case_study):
     assert "Operating limits" in first and "largest WOB" in first
     assert any(w["code"] == "helical_buckling" for w in plan.warnings)
     assert "Sim. AOT [klbf]" in text and "Eq. 11 α" in text and aotdrag.__version__ in text
+
+
+def test_case_study_report_has_the_models_accuracy(case_study):
+    """The section of the AOT models against the coupled dynamics: the case's model named,
+    the summary of the shipped measurement in the case study's categories (one tool,
+    Coulomb, moving, tool >= 100 m above the bit, slide) as table and CSV, the plot."""
+    import pandas as pd
+
+    from aotdrag.aot.models import accuracy
+    plan, rep, out, _ = case_study
+    html = rep.html.read_text()
+    sec = html[html.index('id="aot-accuracy"'):html.index('id="case-study"')]
+    text = " ".join(_parse(rep.html).text)
+    assert "This case uses the averaged model" in text
+    assert 'id="fig-aot_accuracy"' in sec and "aot_accuracy" in rep.tables
+    summ = accuracy.summary(accuracy.load(), only=accuracy.labels(
+        accuracy.case_categories(plan.case)))
+    csv = pd.read_csv(out / "aot_accuracy.csv")
+    assert list(dict.fromkeys(csv["category"])) == ["all", "1 tool", "Coulomb (mu_s = mu_d)",
+                                                    "moving or rotating",
+                                                    "lowest tool >= 100 m above the bit",
+                                                    "mode: slide"]
+    assert csv[["model", "category", "wells", "within"]].equals(
+        summ[["model", "category", "wells", "within"]])
+    one = summ[(summ["model"] == "averaged") & (summ["category"] == "1 tool")].iloc[0]
+    assert f"1 tool: {one.within}/{one.wells} within 5 %" in text
 
 
 def test_pdf_has_the_same_content_page_by_page(case_study):

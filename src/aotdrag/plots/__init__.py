@@ -1,5 +1,6 @@
 """Figures for well plans: trajectory, profiles along the string, broomstick chart, the AOT's
-zone, AOT placement, the paper's case-study figures and the dynamic comparison.
+zone, AOT placement, the paper's case-study figures, the dynamic comparison and the AOT
+models' errors against the dynamics over the measured wells (:mod:`.accuracy`).
 
 Every function takes results (SI) and a unit system (``"si"``, ``"field"``; the case-study
 figures also ``"paper"``: m and klbf) and returns a :class:`matplotlib.figure.Figure`
@@ -23,6 +24,7 @@ from matplotlib.patches import Patch
 
 from ..units import from_si
 from . import style
+from .accuracy import model_accuracy
 from .field import MODE_COLORS, STATE_COLORS, field_broomstick, field_log, field_residuals
 from .limits import limit_lines, limit_vs_depth, refresh_legend, weight_transfer
 from .paper import (
@@ -451,6 +453,7 @@ __all__ = [
     "limit_lines",
     "limit_vs_depth",
     "mode_label",
+    "model_accuracy",
     "operation_colour",
     "operations",
     "optimize",

@@ -6,8 +6,10 @@ no model) into ``out_dir``:
 
 - ``report.html``: a table of contents; limits and warnings first; the inputs; the case's
   operation and every other one at the same bit depth; the broomstick; the AOT (its zone
-  and the model choice in a sentence); field data and calibration when given; the
-  paper's case-study figures for the case study; the dynamic comparison when asked; the
+  and the model choice in a sentence); how the AOT models did against the coupled
+  dynamics on the measured wells in this case's categories (table and distribution,
+  :mod:`.accuracy`); field data and calibration when given; the paper's case-study
+  figures for the case study; the dynamic comparison when asked; the
   glossary (λ, λ_F, "wave", ∞ ...) and the versions. Figures are embedded PNG;
 - ``report.pdf``: the same document printed by WeasyPrint (A4, real tables, page numbers,
   the contents with page numbers). Without WeasyPrint (or its system libraries) the PDF is
@@ -35,6 +37,7 @@ import pandas as pd
 
 from ..analysis.plan import is_case_study
 from ..io import dumps as _dumps
+from . import accuracy as _accuracy
 from . import tables as T
 from .render import CSS, pdf_engine, write_pdf
 from .rig import as_text, sheaves_block, sheaves_frame, tools_frame, tortuosity_text
@@ -506,6 +509,7 @@ def write_report(plan, out_dir, pdf=True) -> Report:
         _results_section(d, plan)
         _broomstick_section(d, plan)
         _aot_section(d, plan)
+        _accuracy.section(d, plan)
         _field_section(d, plan)
         _case_study_section(d, plan)
         _dynamic_section(d, plan)
