@@ -381,6 +381,38 @@ def write_csv(path, rows, items, args, left_out):
     print(f"{path}: {len(frame)} rows", flush=True)
 
 
+def summary_markdown(frame: pd.DataFrame) -> str:
+    """The accuracy table's summary (:func:`aotdrag.aot.models.accuracy.summary`) per
+    category (the report's, then family, hold-out and hole) as a markdown table, and the
+    distribution of the error per model (mean, quartiles of |error|, 90th percentile)."""
+    cols = (*accuracy.CATEGORY_COLUMNS, "holdout", "family", "hole")
+    s = accuracy.summary(frame, columns=cols)
+    models = list(dict.fromkeys(s["model"]))
+    out = ["| category | wells | " + " | ".join(
+        f"{m} within 5 % | {m} median / max abs [%]" for m in models) + " |",
+        "|---|---:|" + "---:|---:|" * len(models)]
+    for cat, g in s.groupby("category", sort=False):
+        cells = []
+        for m in models:
+            r = g[g["model"] == m].iloc[0]
+            cells.append(f"{r.within}/{r.wells} | {r.median_abs_error_pct:.1f} / "
+                         f"{r.max_abs_error_pct:.1f}")
+        out.append(f"| {cat} | {int(g['wells'].max())} | " + " | ".join(cells) + " |")
+    out += ["", ("| model | wells | mean [%] | median [%] | 25-75 % of error [%] | "
+                 "median abs [%] | 90th pct abs [%] | max abs [%] | within 5 % | warned |"),
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for m in models:
+        e = frame.loc[frame["model"] == m, "error_pct"].astype(float).dropna().to_numpy()
+        a = np.abs(e)
+        warned = int(frame.loc[frame["model"] == m, "warnings"].astype(str).str.len().gt(0)
+                     .sum())
+        out.append(f"| {m} | {e.size} | {e.mean():+.1f} | {np.median(e):+.1f} | "
+                   f"{np.percentile(e, 25):+.1f} to {np.percentile(e, 75):+.1f} | "
+                   f"{np.median(a):.1f} | {np.percentile(a, 90):.1f} | {a.max():.1f} | "
+                   f"{int(np.sum(a <= 5))}/{e.size} | {warned} |")
+    return "\n".join(out)
+
+
 def _err(r, m):
     g = r["gain_dynamic_N"]
     return 100.0 * (r[f"gain_{m}_N"] - g) / g if g else math.nan
@@ -504,6 +536,7 @@ def main():
         left += [f"{n}: not measured yet" for n, _, _ in items
                  if n not in rows and not any(n.startswith(p) for p in args.skip)]
         write_csv(args.csv, rows, items, args, left)
+        print(summary_markdown(accuracy.load(args.csv)), flush=True)
 
 
 if __name__ == "__main__":
