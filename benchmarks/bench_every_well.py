@@ -110,6 +110,9 @@ GROUPS = {"both": ("wide", "holdout"),
 CASE = Path(aotdrag.__file__).parent / "examples" / "case-study.yaml"
 DEFAULT_CACHE = ROOT / "benchmarks" / ".cache" / "every-well.json"
 FLAGS = ("aot_model_limit", "not_converged", "aot_model_fallback")
+#: why a well is usually left out (``--skip``), said in the CSV's provenance
+SKIP_REASONS = {"holdout-11": "three tools with a static peak; its coupled dynamics ran "
+                              "> 12 min on the loaded machine and was stopped"}
 
 #: extra models measured per well (``--models``): name -> (aot_model, aot_options)
 EXTRA_MODELS = {"hybrid": ("hybrid", {})}
@@ -530,8 +533,9 @@ def main():
                [*args.models, *args.refresh_models], args.refresh_models)
     tables(rows)
     if args.csv:
-        left = [f"{n}: skipped (--skip)" for n, _, _ in items
-                if any(n.startswith(p) for p in args.skip)]
+        left = [f"{n}: skipped (--skip): "
+                + next((w for k, w in SKIP_REASONS.items() if n.startswith(k)), "")
+                for n, _, _ in items if any(n.startswith(p) for p in args.skip)]
         left += [f"{n}: {rows[n]['error'][:120]}" for n in rows if "error" in rows[n]]
         left += [f"{n}: not measured yet" for n, _, _ in items
                  if n not in rows and not any(n.startswith(p) for p in args.skip)]
