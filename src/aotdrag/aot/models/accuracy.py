@@ -147,15 +147,14 @@ def summary(frame: pd.DataFrame, columns=CATEGORY_COLUMNS, only=None,
     """Per model and category: ``wells`` (rows with an error), ``within`` (|error| <=
     ``tolerance`` %), ``median_abs_error_pct``, ``max_abs_error_pct`` and ``warned`` (rows
     whose model said a warning). A row counts in ``all`` and in one category of each of
-    ``columns``; ``only``: keep these category names (e.g. :func:`labels` of a case).
-    Rows in the order of ``all`` first, then ``columns``, models in the file's order."""
+    ``columns``; ``only``: these category names, in their order (e.g. :func:`labels` of a
+    case). Otherwise ``all`` first, then each of ``columns``; models in the file's order."""
     models = list(dict.fromkeys(frame["model"]))
     rows = []
     order = ["all"] + [label(c, v) for c in columns
                        for v in sorted(frame[c].dropna().unique(), key=_sort_key)]
-    if only is not None:
-        order = [c for c in dict.fromkeys(only) if c in order] + \
-            [c for c in dict.fromkeys(only) if c not in order]
+    if only is not None:     # in the order given; a category no well is in has 0 wells
+        order = list(dict.fromkeys(only))
     for cat in order:
         for m in models:
             sel = frame[frame["model"] == m]
