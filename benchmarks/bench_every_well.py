@@ -327,12 +327,14 @@ def run(items, cache_path: Path, limit=None, skip=(), enrich_only=False,
 
 
 def _commit() -> str:
-    """The checkout's commit, ``+dirty`` when ``src/`` has uncommitted changes."""
+    """The checkout's commit, ``+dirty`` when ``src/`` has uncommitted changes (the
+    accuracy file itself left aside: it is what is being written)."""
     def git(*a):
         return subprocess.run(["git", *a], cwd=ROOT, capture_output=True, text=True,
                               check=False).stdout.strip()
     sha = git("rev-parse", "--short=12", "HEAD") or "unknown"
-    return sha + ("+dirty" if git("status", "--porcelain", "--", "src") else "")
+    return sha + ("+dirty" if git("status", "--porcelain", "--", "src",
+                                    ":!src/aotdrag/data/" + accuracy.DATA_FILE) else "")
 
 
 def accuracy_frame(rows: dict, items) -> pd.DataFrame:
