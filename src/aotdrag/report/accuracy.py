@@ -100,8 +100,8 @@ def section(d, plan):
     own_like = frame[like & (frame["model"] == own)]["error_pct"].astype(float)
     d.p("How the AOT models' hookload gain compares with the 1D axial dynamics (Eq. 3) "
         "coupled to the T&D (the mean-field fixed point of `aotdrag dynamic`), measured on "
-        f"{frame['well'].nunique()} generated wells; the error is in % of the dynamics' "
-        "gain. A well counts in every category it carries; the table keeps the categories "
+        f"{frame['well'].nunique()} wells (generated families and the paper's case study); "
+        "the error is in % of the dynamics' gain. A well counts in every category it carries; the table keeps the categories "
         "of this case: " + ", ".join(accuracy.labels(cats)[1:]) + ".")
     d.p(verdict(summ, own, int((like & (frame["model"] == own)).sum()), own_like))
     d.table(summary_table(summ, own), "aot_accuracy",
