@@ -267,6 +267,7 @@ def test_harmonic_balance_with_the_fft_reference_gives_the_same_solution(monkeyp
     node, force, omega = 60, 20e3, 90.0
     df = hm.describing_function(bar, node, force, omega)
     fast = ha.harmonic_balance(bar, node, force, omega, harmonics=3, eta=0.1, U0=df.U)
+    monkeypatch.setattr(ha, "COMPILED_NEWTON", False)    # the Python loop calls _aft
 
     def reference(bar, U, omega, nt, eps, want_jac, tables=None, want_slope=True):
         F, G, _ = ha._aft_reference(bar, U, omega, nt, eps, want_jac)
@@ -425,11 +426,13 @@ def test_aft_in_the_viscous_limit_is_the_linear_bar():
     assert np.max(np.abs(sol.U[:, 1:])) < 1e-3 * np.max(np.abs(lin))
 
 
-def test_chord_steps_reach_the_newton_solution(monkeypatch):
+@pytest.mark.parametrize("compiled", [False, True])
+def test_chord_steps_reach_the_newton_solution(monkeypatch, compiled):
     """Reusing the factorised Newton matrix after a well-contracting step (chord steps)
     reaches the plain Newton solution within the solver's tolerance, with fewer
-    factorisations."""
+    factorisations (the Python loop and the compiled one)."""
     from aotdrag.dynamics import harmonic_base as hb
+    monkeypatch.setattr(ha, "COMPILED_NEWTON", compiled)
     bar = _sliding_bar(n=300, length=3000.0, rop=0.004)
     start = hm.describing_function(bar, 150, 40e3, 100.0).U
     count = {"n": 0}
@@ -445,7 +448,7 @@ def test_chord_steps_reach_the_newton_solution(monkeypatch):
         count["n"] = 0
         sol = ha.harmonic_balance(bar, 150, 40e3, 100.0, harmonics=3, eta=0.05, U0=start)
         assert sol.converged
-        out[rho] = (sol, count["n"])
+        out[rho] = (sol, sol.factorisations if compiled else count["n"])
     (newton, n_newton), (chord, n_chord) = out[0.0], out[hb.CHORD_CONTRACTION]
     assert hb.CHORD_CONTRACTION > 0 and n_chord < n_newton
     scale = float(np.max(np.abs(newton.U)))

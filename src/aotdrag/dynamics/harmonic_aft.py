@@ -43,6 +43,12 @@ __all__ = ["exact_mean_friction", "harmonic_balance", "mean_friction", "regulari
 #: iterations on sliding strings (43-47 either way on the case study).
 EXACT_JACOBIAN = False
 
+#: Run the damped Newton compiled whole (:func:`~aotdrag.dynamics.harmonic_newton.
+#: aft_newton`, the same algorithm as :func:`~aotdrag.dynamics.harmonic_base._newton` on
+#: the same compiled AFT); off: the Python loop around :func:`_aft` (kept for the exact
+#: Jacobian and as the reference it is tested against).
+COMPILED_NEWTON = True
+
 
 #: AFT samples per period times eta: one sample per regularisation width (the sign's
 #: transition spans about eta of the phase). Two per width (4 pi) moved no gain of the 57
@@ -218,10 +224,37 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
                                                              deps, float(omega)))
 
     x0 = np.concatenate([Ustart.real, Ustart.imag], axis=1).ravel()
-    info = {"it": 0}
+    info = {"it": 0, "factorisations": 0, "evaluations": 0}
 
+
+    compiled = COMPILED_NEWTON and not EXACT_JACOBIAN
+    if compiled:
+        from . import harmonic_base as hb
+        from .harmonic_newton import aft_newton
+        zeros = np.zeros(nn)
+        kw = (float(omega), float(eta), float(bar.rop),
+              np.ascontiguousarray(bar.p_d if bar.coulomb else bar.p_s, dtype=float),
+              np.ascontiguousarray(bar.p_d, dtype=float), 1.0 / bar.v0,
+              np.ascontiguousarray(bar.p_ref, dtype=float),
+              np.ascontiguousarray(bar.free, dtype=float),
+              np.ascontiguousarray(bar.ke, dtype=float), np.ascontiguousarray(mdiag), diag,
+              zeros if cvis is None else np.ascontiguousarray(cvis, dtype=float),
+              zeros if bar.v_rot is None else np.ascontiguousarray(bar.v_rot, dtype=float),
+              not bar.coulomb, tables[0], tables[1])
 
     def solve_at(alpha, xs):
+        if compiled:
+            x, it, ok, _, r, mean, n_f, n_e = aft_newton(
+                xs, float(alpha), float(force), int(node), *kw, float(u_ref), float(tol),
+                int(max_iter), float(r_tol * max(alpha, 1e-3)),
+                float(hb.CHORD_CONTRACTION), bool(hb.ADAPTIVE_STEP),
+                bool(hb.BACKTRACK_MEMORY))
+            last.update(x=x, alpha=alpha, r=r, mean=mean)
+            info["it"] += it
+            info["ok"] = ok
+            info["factorisations"] += n_f
+            info["evaluations"] += n_e
+            return x, ok
         x, it, ok, _ = _newton(lambda z, j: evaluate(z, alpha, j), xs, u_ref, tol, max_iter,
                                r_tol * max(alpha, 1e-3))
         info["it"] += it
@@ -234,7 +267,8 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
     r = last["r"]
     nr = norm2(r)
     return _Solve(unpack(x), info["it"], bool(np.isfinite(r).all()) and nr <= r_tol, nr,
-                  steps, mean=last["mean"].copy())
+                  steps, mean=last["mean"].copy(),
+                  factorisations=info["factorisations"] if compiled else None)
 
 
 def time_history(U, omega, nt):

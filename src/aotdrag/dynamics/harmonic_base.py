@@ -172,6 +172,9 @@ class _Solve:
     #: period-mean relative friction per node (N) of the law solved, at U (the k = 0
     #: harmonic of the last evaluation; None where the solver did not keep it)
     mean: np.ndarray | None = None
+    #: block factorisations of the Newton matrix (the compiled Newton counts them; None
+    #: where the solver did not)
+    factorisations: int | None = None
 
 
 def _newton(evaluate, x0, scale, tol, max_iter, r_tol=np.inf):

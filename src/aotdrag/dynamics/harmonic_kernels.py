@@ -20,8 +20,8 @@ from numba import njit
 
 from .harmonic_linalg import aft_blocks, block_thomas, block_thomas_blocks, blocks_band, gbsv
 
-__all__ = ["aft_band", "aft_blocks", "aft_eval", "block_thomas", "block_thomas_blocks",
-           "blocks_band", "df_eval", "dft_tables", "gbsv", "norm2"]
+__all__ = ["aft_band", "aft_blocks", "aft_eval", "aft_eval_kept", "block_thomas", "block_thomas_blocks",
+           "blocks_band", "df_eval", "dft_tables", "gbsv", "norm2", "slope_harmonics"]
 
 
 @lru_cache(maxsize=32)
@@ -80,9 +80,41 @@ def _coarse_samples(a, b, i, omega, v_abs, nt, nt_min, zabs, eps):
     return nt
 
 
-@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+@njit(cache=True, error_model="numpy")
 def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, stribeck,
              want_jac, want_slope):
+    """:func:`aft_eval_kept` without keeping the slope's samples (its parameters and
+    returns)."""
+    return aft_eval_kept(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st,
+                         stribeck, want_jac, want_slope, True, np.empty((0, 0)),
+                         np.zeros(0, np.int64))
+
+
+@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def slope_harmonics(gs, n_kept, ct, st, H):
+    """The harmonics G_m (m = 0..2H) of g = -dP/dw per node from the samples
+    :func:`aft_eval_kept` kept (``gs``, ``n_kept`` samples a node, 0 where the node was
+    skipped): the same sums as :func:`aft_eval` takes, once the Newton matrix is wanted
+    at that point."""
+    nn = n_kept.shape[0]
+    nt = ct.shape[2]
+    G = np.zeros((nn, 2 * H + 1), np.complex128)
+    for i in range(nn):
+        n_s = n_kept[i]
+        if n_s == 0:
+            continue
+        lev = 0
+        while (nt >> lev) > n_s:
+            lev += 1
+        inv = 1.0 / n_s
+        for m in range(2 * H + 1):
+            G[i, m] = _harmonic(gs[i], ct[lev, m], st[lev, m], n_s, inv)
+    return G
+
+
+@njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def aft_eval_kept(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, stribeck,
+                  want_jac, want_slope, project, gs, n_kept):
     """Friction harmonics of f = -[P(V + u') - P_ref] per node (Eq. 2, Eq. 1 regularised).
 
     Parameters
@@ -98,6 +130,11 @@ def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, strib
     F : (nn, H+1) complex, F_k (F_0 the mean, F_k = 2/N_t sum f e^(-ik theta)).
     G : (nn, 2H+1) complex harmonics (1/N_t sum) of g = -dP/dw (zeros unless want_jac).
     E : (nn, H+1) complex, d F_k / d eps (zeros unless want_jac).
+
+    With ``project`` False (and ``want_jac``) the slope's samples are kept in ``gs``
+    (nn, nt) and their number per node in ``n_kept`` (nn) instead of projected (G zeros):
+    :func:`slope_harmonics` projects them when a Newton matrix is wanted there (a
+    backtracking trial that is refused then costs no slope harmonics).
     """
     nn, H = a.shape
     nt = ct.shape[2]
@@ -176,9 +213,13 @@ def aft_eval(a, b, omega, rop, p_s, p_d, inv_v0, p_ref, free, eps, ct, st, strib
         F[i, 0] = s0 * inv
         for k in range(1, H + 1):
             F[i, k] = _harmonic(f, ct[lev, k], st[lev, k], n_s, 2.0 * inv)
-        if want_jac:
+        if want_jac and project:
             for m in range(2 * H + 1):
                 G[i, m] = _harmonic(g, ct[lev, m], st[lev, m], n_s, inv)
+        elif want_jac:
+            for j in range(n_s):
+                gs[i, j] = g[j]
+            n_kept[i] = n_s
         if want_slope:
             for k in range(1, H + 1):
                 E[i, k] = _harmonic(e, ct[lev, k], st[lev, k], n_s, 2.0 * inv)

@@ -10,7 +10,8 @@ import numpy as np
 from numba import njit
 
 __all__ = ["aft_blocks", "block_residual_ok", "block_thomas", "block_thomas_apply",
-           "block_thomas_blocks", "block_thomas_factor", "blocks_band", "gbsv"]
+           "block_thomas_blocks", "block_thomas_factor", "blocks_band", "factor_into",
+           "fill_blocks", "gbsv"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -21,11 +22,22 @@ def aft_blocks(ke, free, mdiag, G, E, deps, omega):
     numbers, without the band storage (the block solve reads the blocks; the band is built
     only for the pivoting fallback, :func:`blocks_band`)."""
     nn = free.shape[0]
+    B = G.shape[1] - 1
+    D = np.empty((nn, B, B))
+    c = np.empty(max(nn - 1, 0))
+    fill_blocks(D, c, ke, free, mdiag, G, E, deps, omega)
+    return D, c
+
+
+@njit(cache=True, error_model="numpy")
+def fill_blocks(D, c, ke, free, mdiag, G, E, deps, omega):
+    """:func:`aft_blocks` into the given D (nn, B, B) and c (nn-1): a Newton loop reuses
+    them (fresh arrays of this size cost page faults on every step)."""
+    nn = free.shape[0]
     H = (G.shape[1] - 1) // 2
     B = 2 * H
     slope = E.shape[1] == H + 1
-    D = np.zeros((nn, B, B))
-    c = np.empty(max(nn - 1, 0))
+    D[:] = 0.0
     kdiag = np.zeros(nn)
     for e in range(nn - 1):
         kdiag[e] += ke[e]
@@ -60,7 +72,6 @@ def aft_blocks(ke, free, mdiag, G, E, deps, omega):
                     D[i, ra, cb] -= ek.real * deps[i, cb]
                     D[i, ri, ca] -= ek.imag * deps[i, ca]
                     D[i, ri, cb] -= ek.imag * deps[i, cb]
-    return D, c
 
 
 @njit(cache=True, error_model="numpy")
@@ -90,10 +101,36 @@ def block_thomas_factor(D, c):
     Schur complements S_i = D_i - c_(i-1)^2 S_(i-1)^-1 (nn, B, B), and False when one is
     singular. :func:`block_thomas_apply` solves with them, once or for several right-hand
     sides (a chord Newton reuses one factorisation)."""
+    Sinv = np.empty(D.shape)
+    return Sinv, factor_into(D, c, Sinv)
+
+
+@njit(cache=True, error_model="numpy")
+def factor_into(D, c, Sinv):
+    """:func:`block_thomas_factor` into the given Sinv (nn, B, B); True when no Schur
+    complement is singular."""
     nn, B = D.shape[0], D.shape[1]
-    Sinv = np.empty((nn, B, B))
     M = np.empty((B, B))
+    # the leading run of nodes without friction (a vertical from the surface: blocks
+    # diagonal in the harmonics) condenses to diagonal Schur complements, 1/(D_pp -
+    # c^2 S_pp^-1) each: what the dense inverse gives there, without its O(B^3)
+    diagonal = True
     for i in range(nn):
+        if diagonal:
+            for p in range(B):
+                for q in range(B):
+                    if p != q and D[i, p, q] != 0.0:
+                        diagonal = False
+        if diagonal:
+            c2 = c[i - 1] * c[i - 1] if i > 0 else 0.0
+            for p in range(B):
+                m = D[i, p, p] - c2 * Sinv[i - 1, p, p] if i > 0 else D[i, p, p]
+                if m == 0.0 or not np.isfinite(m):
+                    return False
+                for q in range(B):
+                    Sinv[i, p, q] = 0.0
+                Sinv[i, p, p] = 1.0 / m
+            continue
         for p in range(B):
             for q in range(B):
                 M[p, q] = D[i, p, q]
@@ -103,8 +140,8 @@ def block_thomas_factor(D, c):
                 for q in range(B):
                     M[p, q] -= c2 * Sinv[i - 1, p, q]
         if not _invert(M, Sinv[i]):
-            return Sinv, False
-    return Sinv, True
+            return False
+    return True
 
 
 @njit(cache=True, error_model="numpy")
