@@ -3,7 +3,7 @@ the coupled dynamics, per family well (issue 24's per-run targets).
 
 Run:  PYTHONPATH=src .venv/bin/python benchmarks/bench_solve.py [--families slide,wide]
           [--main-python /work/main/.venv/bin/python] [--repeat 3] [--dynamic]
-          [--out FILE]
+          [--clock wall|cpu] [--out FILE]
 
 Per well of ``tests/well_family.py`` (``slide``: the 22 slide wells and the case study)
 and ``tests/well_family_wide.py`` (``wide``, ``holdout``, ``nearbit``, ``multitool``):
@@ -15,6 +15,9 @@ axial dynamics, at most 3 extra runs: what ``aotdrag dynamic`` computes) timed o
 well. Printed: a row per well (times in ms, ratios), the gain's relative change against
 ``main`` and the summary (median and max of each ratio, the max gain change). NUMBA and
 BLAS threads are pinned to one in both processes. Ratios only: the machine is shared.
+``--clock cpu`` times the process's CPU (``time.process_time``; one thread each) instead of
+the wall clock: on a loaded machine the wall clock of a 30 ms run moves by 2x with the
+other sessions' load, its CPU time by a few per cent.
 """
 
 from __future__ import annotations
@@ -48,23 +51,28 @@ def _load(text):
     return aotdrag.load_case(text)
 
 
-def _best(case, repeat):
+CLOCK = {"wall": time.perf_counter, "cpu": time.process_time}
+
+
+def _best(case, repeat, clock="wall"):
     model.run(case)                                   # compile, mesh cache
     best, res = np.inf, None
+    now = CLOCK[clock]
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = now()
         res = model.run(case)
-        best = min(best, time.perf_counter() - t)
+        best = min(best, now() - t)
     return best, res
 
 
-def measure(text, repeat) -> dict:
+def measure(text, repeat, clock="wall") -> dict:
     """Warm ``model.run`` of the default model and of ``averaged``: best times (s), gain
     (N), the frequency domain's grid nodes and coupling passes."""
     case = _load(text)
     c = dataclasses.replace(case, aot_model="harmonic", aot_options={})
-    t_h, r = _best(c, repeat)
-    t_a, _ = _best(dataclasses.replace(case, aot_model="averaged", aot_options={}), repeat)
+    t_h, r = _best(c, repeat, clock)
+    t_a, _ = _best(dataclasses.replace(case, aot_model="averaged", aot_options={}), repeat,
+                   clock)
     return {"harmonic_s": t_h, "averaged_s": t_a,
             "gain_N": r.with_aot.hookload - r.base.hookload}
 
@@ -78,12 +86,12 @@ def dynamic_time(text) -> float:
     return time.perf_counter() - t
 
 
-def worker(repeat):
+def worker(repeat, clock="wall"):
     """Measure the wells read from stdin (one JSON string a line), print one JSON a line."""
     import warnings
     warnings.simplefilter("ignore")
     for line in sys.stdin:
-        print(json.dumps(measure(json.loads(line), repeat)), flush=True)
+        print(json.dumps(measure(json.loads(line), repeat, clock)), flush=True)
 
 
 def wells(families):
@@ -107,18 +115,20 @@ def main():
     ap.add_argument("--main-python", default="/work/main/.venv/bin/python")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--dynamic", action="store_true")
+    ap.add_argument("--clock", choices=sorted(CLOCK), default="wall")
     ap.add_argument("--out")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
-        return worker(a.repeat)
+        return worker(a.repeat, a.clock)
     import warnings
     warnings.simplefilter("ignore")
     items = wells(a.families.split(","))
     main_proc = None
     if a.main_python and Path(a.main_python).exists():
         main_proc = subprocess.Popen(
-            [a.main_python, __file__, "--worker", "--repeat", str(a.repeat)],
+            [a.main_python, __file__, "--worker", "--repeat", str(a.repeat), "--clock",
+             a.clock],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
             cwd=str(Path(a.main_python).resolve().parents[2]),
             env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
@@ -132,7 +142,7 @@ def main():
             main_proc.stdin.write(json.dumps(text) + "\n")
             main_proc.stdin.flush()
             m = json.loads(main_proc.stdout.readline())
-        b = measure(text, a.repeat)
+        b = measure(text, a.repeat, a.clock)
         if main_proc is not None and m is None:
             main_proc.stdin.write(json.dumps(text) + "\n")
             main_proc.stdin.flush()

@@ -155,3 +155,34 @@ def test_condensed_leading_stretch_equals_dense_inverses():
     rhs = rng.normal(size=nn * B)
     x = hl.block_thomas_apply(Sinv, c, rhs)
     np.testing.assert_allclose(x, np.linalg.solve(A, rhs), rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("top", ["fixed", "hook"])
+def test_mean_static_state_is_the_force_balance_of_the_held_bar(top):
+    """The compiled mean displacement (Thomas) of a bar held at the top (or hung on the
+    hook's spring) under node forces f: each element carries the sum of the forces below
+    it, so u_i = sum_(e < i) T_e / ke_e (+ the hook's stretch sum f / k), to 1e-12; and it
+    equals scipy's banded solve of the same matrix."""
+    from scipy.linalg import solve_banded
+
+    n = 80
+    rng = np.random.default_rng(9)
+    h = rng.uniform(5.0, 15.0, n)
+    kw = {"top": "hook", "hook": (4e6, 1e4)} if top == "hook" else {}
+    bar = hm.bar_from_elements(h, E * AREA * rng.uniform(0.8, 1.2, n), RHO * AREA,
+                               np.zeros(n), 0.3, 0.3, 0.05, 0.0, **kw)
+    f = rng.normal(scale=1e3, size=bar.n_nodes) * bar.free
+    u = hm._mean_static(bar, f)
+    tension = np.cumsum(f[::-1])[::-1][1:]              # element e: the forces below it
+    u0 = f.sum() / bar.k_top if top == "hook" else 0.0
+    closed = u0 + np.concatenate([[0.0], np.cumsum(tension / bar.ke)])
+    np.testing.assert_allclose(u, closed, rtol=0, atol=1e-12 * np.max(np.abs(closed)))
+    ab = np.zeros((3, bar.n_nodes))
+    ab[1, :-1] += bar.ke
+    ab[1, 1:] += bar.ke
+    ab[1, 0] += bar.k_top
+    ab[1] = np.where(bar.free == 0, 1.0, ab[1])
+    up = -bar.ke * bar.free[:-1] * bar.free[1:]
+    ab[0, 1:], ab[2, :-1] = up, up
+    ref = solve_banded((1, 1), ab, np.where(bar.free == 0, 0.0, f))
+    np.testing.assert_allclose(u, ref, rtol=0, atol=1e-12 * np.max(np.abs(ref)))

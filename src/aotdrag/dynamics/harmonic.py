@@ -70,7 +70,6 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import solve_banded
 
 from ..errors import InputError
 from .bar import bar_elements, per_element
@@ -83,7 +82,7 @@ from .harmonic_base import (
     _Solve,
     _with_continuation,
 )
-from .harmonic_kernels import amplitudes, df_eval, df_newton, dft_tables
+from .harmonic_kernels import amplitudes, df_eval, df_newton, dft_tables, mean_static
 from .lumping import lump
 from .periodic import straight_string
 from .response import AxialResponse
@@ -345,20 +344,15 @@ class HarmonicResult(AxialResponse):
 
 
 def _mean_static(bar: HarmonicBar, f0: np.ndarray) -> np.ndarray:
-    """Mean displacement: K u_bar = f_bar with the fixed nodes held (0 if nothing holds)."""
+    """Mean displacement: K u_bar = f_bar with the fixed nodes held (0 if nothing holds),
+    by the compiled Thomas algorithm (:func:`~aotdrag.dynamics.harmonic_kernels.
+    mean_static`)."""
     nn = bar.n_nodes
     if np.all(bar.free == 1) and not bar.k_top > 0:
         return np.zeros(nn)            # a bar free at both ends has no static mean state
-    ab = np.zeros((3, nn))                    # K in banded form, held nodes identity
-    ab[1, :-1] += bar.ke
-    ab[1, 1:] += bar.ke
-    ab[1, 0] += bar.k_top                     # the hook's spring
-    ab[1] = np.where(bar.free == 0, 1.0, ab[1])
-    up = -bar.ke * bar.free[:-1] * bar.free[1:]
-    ab[0, 1:] = up
-    ab[2, :-1] = up
-    rhs = np.where(bar.free == 0, 0.0, f0)
-    return solve_banded((1, 1), ab, rhs, check_finite=False)
+    return mean_static(np.ascontiguousarray(bar.ke, dtype=float),
+                       np.ascontiguousarray(bar.free, dtype=float), float(bar.k_top),
+                       np.ascontiguousarray(f0, dtype=float))
 
 
 def solve_tools(bar: HarmonicBar, nodes, forces, omegas, harmonics=1, *,

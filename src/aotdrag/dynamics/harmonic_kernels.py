@@ -21,7 +21,8 @@ from numba import njit
 from .harmonic_linalg import aft_blocks, block_thomas, block_thomas_blocks, blocks_band, gbsv
 
 __all__ = ["aft_band", "aft_blocks", "aft_eval", "aft_eval_kept", "block_thomas", "block_thomas_blocks",
-           "blocks_band", "df_eval", "dft_tables", "gbsv", "norm2", "slope_harmonics"]
+           "blocks_band", "df_eval", "dft_tables", "gbsv", "mean_static", "norm2",
+           "slope_harmonics"]
 
 
 @lru_cache(maxsize=32)
@@ -518,3 +519,41 @@ def amplitudes(a, b, omega, ct, st):
         env[i] = 0.5 * (umax - umin)
         vel[i] = 0.5 * (vmax - vmin)
     return env, vel
+
+
+@njit(cache=True, error_model="numpy")
+def mean_static(ke, free, k_top, f0):
+    """u of K u = f0 (N) with the held nodes' rows the identity and u = 0 there, K the
+    bar's stiffness (EA/h per element) plus ``k_top`` on node 0's diagonal: the Thomas
+    algorithm (no pivoting: with a node held or the hook's spring K is symmetric positive
+    definite), what ``scipy.linalg.solve_banded`` gives on the same band."""
+    nn = free.shape[0]
+    diag = np.zeros(nn)
+    for e in range(nn - 1):
+        diag[e] += ke[e]
+        diag[e + 1] += ke[e]
+    diag[0] += k_top
+    off = np.empty(max(nn - 1, 0))
+    for e in range(nn - 1):
+        off[e] = -ke[e] * free[e] * free[e + 1]
+    rhs = np.empty(nn)
+    for i in range(nn):
+        if free[i] == 0.0:
+            diag[i] = 1.0
+            rhs[i] = 0.0
+        else:
+            rhs[i] = f0[i]
+    # forward elimination, then back substitution
+    cp = np.empty(max(nn - 1, 0))
+    dp = np.empty(nn)
+    den = diag[0]
+    dp[0] = rhs[0] / den
+    for i in range(1, nn):
+        cp[i - 1] = off[i - 1] / den
+        den = diag[i] - off[i - 1] * cp[i - 1]
+        dp[i] = (rhs[i] - off[i - 1] * dp[i - 1]) / den
+    u = np.empty(nn)
+    u[nn - 1] = dp[nn - 1]
+    for i in range(nn - 2, -1, -1):
+        u[i] = dp[i] - cp[i] * u[i + 1]
+    return u
