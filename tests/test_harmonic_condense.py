@@ -186,3 +186,26 @@ def test_mean_static_state_is_the_force_balance_of_the_held_bar(top):
     ab[0, 1:], ab[2, :-1] = up, up
     ref = solve_banded((1, 1), ab, np.where(bar.free == 0, 0.0, f))
     np.testing.assert_allclose(u, ref, rtol=0, atol=1e-12 * np.max(np.abs(ref)))
+
+
+def test_compiled_solve_falls_back_to_the_pivoting_band_lu():
+    """A Newton matrix whose first node block is singular (the block LU, which does not
+    pivot between nodes, fails) but which is regular as a whole: the compiled Newton's
+    solve falls back to the band LU with pivoting and returns the dense solution."""
+    from aotdrag.dynamics.harmonic_newton import _solve
+
+    nn, B = 6, 4
+    rng = np.random.default_rng(2)
+    D = rng.normal(size=(nn, B, B)) + 4.0 * np.eye(B)
+    D[0] = 0.0
+    c = np.ones(nn - 1)
+    rhs = rng.normal(size=nn * B)
+    x, info, factored, ok, n_f = _solve(D, c, np.empty((nn, B, B)), False, False, rhs)
+    assert info == 0 and factored and not ok and n_f == 1
+    A = np.zeros((nn * B, nn * B))
+    for i in range(nn):
+        A[i * B:(i + 1) * B, i * B:(i + 1) * B] = D[i]
+        if i < nn - 1:
+            A[i * B:(i + 1) * B, (i + 1) * B:(i + 2) * B] = np.eye(B)
+            A[(i + 1) * B:(i + 2) * B, i * B:(i + 1) * B] = np.eye(B)
+    np.testing.assert_allclose(x, np.linalg.solve(A, rhs), rtol=1e-10, atol=1e-12)
