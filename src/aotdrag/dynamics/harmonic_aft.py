@@ -232,7 +232,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
         from . import harmonic_base as hb
         from .harmonic_newton import aft_newton
         zeros = np.zeros(nn)
-        kw = (float(omega), float(eta), float(bar.rop),
+        args = (float(omega), float(eta), float(bar.rop),
               np.ascontiguousarray(bar.p_d if bar.coulomb else bar.p_s, dtype=float),
               np.ascontiguousarray(bar.p_d, dtype=float), 1.0 / bar.v0,
               np.ascontiguousarray(bar.p_ref, dtype=float),
@@ -245,7 +245,7 @@ def harmonic_balance(bar: HarmonicBar, node: int, force: float, omega: float, ha
     def solve_at(alpha, xs):
         if compiled:
             x, it, ok, _, r, mean, n_f, n_e = aft_newton(
-                xs, float(alpha), float(force), int(node), *kw, float(u_ref), float(tol),
+                xs, float(alpha), float(force), int(node), *args, float(u_ref), float(tol),
                 int(max_iter), float(r_tol * max(alpha, 1e-3)),
                 float(hb.CHORD_CONTRACTION), bool(hb.ADAPTIVE_STEP),
                 bool(hb.BACKTRACK_MEMORY))
