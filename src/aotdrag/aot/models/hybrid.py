@@ -34,6 +34,13 @@ coupled to the T&D as ``harmonic`` is (:func:`.coupling.fixed_point`).
 
 ``time_domain: always`` forces the time-domain solve, ``never`` returns the harmonic
 model's answer (with its warnings).
+
+The case's damping beyond friction (``damping:``, :mod:`aotdrag.dynamics.damping`) is read
+by both branches as the coupled dynamics read it: the harmonic solve gets it as the
+``harmonic`` model does, the time-domain solve maps it onto its own reduced grid
+(:func:`time_domain_bar`: the mud's viscous damping per element, the tool joints' minimum
+normal load, the hook's spring-mass top), for the reduced driver and the dynamics' driver
+alike (docs/aot-models.md, "Damping in the hybrid's time domain (issue 20)").
 """
 
 from __future__ import annotations
@@ -64,6 +71,7 @@ __all__ = [
     "friction",
     "hybrid_straight",
     "needs_time_domain",
+    "time_domain_bar",
     "time_domain_grid",
 ]
 
@@ -100,7 +108,9 @@ class HybridSettings:
     :data:`HYBRID_TOL`). max_windows : (None: :data:`HYBRID_MAX_WINDOWS`).
     driver : ``"reduced"`` (:func:`.hybrid_solve.run_reduced`; the dynamics' driver
     where Eq. 1 weakens with velocity) or ``"periodic"`` (always the dynamics' driver,
-    :func:`aotdrag.dynamics.periodic.run_periodic`)."""
+    :func:`aotdrag.dynamics.periodic.run_periodic`). damping :
+    :class:`aotdrag.dynamics.damping.Damping` (the case's ``damping:``) or None: read by
+    both the harmonic solve and the time-domain one, as the coupled dynamics read it."""
 
     harmonics: int | None = None
     eta: float | None = None
@@ -112,6 +122,7 @@ class HybridSettings:
     tol: float | None = None
     max_windows: int | None = None
     driver: str = "reduced"
+    damping: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -223,6 +234,30 @@ def time_domain_grid(mesh, contact_force, mu_reference, tools, op, per_wavelengt
                       v_rot=v_rot)
 
 
+def time_domain_bar(mesh, op, grid, damping, omega):
+    """(grid, :class:`~aotdrag.dynamics.periodic.Bar`) of the time-domain solve on the
+    reduced ``grid``, with the case's ``damping``
+    (:class:`~aotdrag.dynamics.damping.Damping` or None) as the coupled dynamics take it
+    (:func:`aotdrag.dynamics.string.simulate`): :func:`~aotdrag.dynamics.damping.
+    grid_damping` on this grid at the lowest tool frequency ``min(omega)`` (rad/s), the
+    mud's viscous damping (D1) per element, the tool joints' minimum normal load (the
+    grid's contact force raised to it, which the coefficient change is then measured
+    over, as the dynamics measure it), and the hook's spring-mass top (D2; top
+    ``"hook"``, else held). Without damping the grid is returned as it is."""
+    from ...dynamics.damping import grid_damping
+    from ...dynamics.periodic import Bar
+    extra = grid_damping(damping, mesh, grid.md, float(np.min(omega)),
+                         getattr(op, "block_weight", 0.0) or 0.0)
+    c_visc = hook = None
+    if extra is not None:
+        grid = dataclasses.replace(grid, contact_force=np.maximum(grid.contact_force,
+                                                                  extra.f_min))
+        c_visc = extra.c if np.any(extra.c > 0) else None
+        hook = extra.top
+    return grid, Bar(grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d,
+                     grid.v0, "fixed" if hook is None else "hook", "free", c_visc, hook)
+
+
 def _start(warm: HybridWarmStart | None, harmonic_warm, tools, md):
     """Initial (u, v^-1/2) on nodes ``md``: the previous time-domain state where there is
     one (interpolated onto this grid), else the harmonic solution at t = 0."""
@@ -245,7 +280,7 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
     response, grid, problem)."""
     from ...dynamics.envelope import DEFAULT_THRESHOLD, influence_extent
     from ...dynamics.lumping import coefficient_change
-    from ...dynamics.periodic import AxialProblem, Bar, Drive, PeriodicOptions, run_periodic
+    from ...dynamics.periodic import AxialProblem, Drive, PeriodicOptions, run_periodic
     from ...dynamics.string import MAX_WINDOW_PERIODS
     from .hybrid_solve import ReducedOptions, run_reduced
     mesh, op = ctx.mesh, ctx.operation
@@ -259,11 +294,10 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
         raise InputError(f"the tools' frequencies {[a.frequency for a in tools]} Hz have no "
                          f"common period within {MAX_WINDOW_PERIODS} periods; round them",
                          "tools")
+    grid, bar = time_domain_bar(mesh, op, grid, s.damping, omega)
     problem = AxialProblem.build(
-        Bar(grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d, grid.v0,
-            "fixed", "free"),
-        Drive(grid.tool_nodes, [a.force for a in tools], omega, float(op.axial_speed),
-              grid.v_rot), mu_reference=grid.mu_ref, window=window, tool_field="tools")
+        bar, Drive(grid.tool_nodes, [a.force for a in tools], omega, float(op.axial_speed),
+                   grid.v_rot), mu_reference=grid.mu_ref, window=window, tool_field="tools")
     u0, v0 = _start(warm, harmonic_warm, tools, np.asarray(grid.md, float))
     tol = HYBRID_TOL if s.tol is None else float(s.tol)
     windows = HYBRID_MAX_WINDOWS if s.max_windows is None else int(s.max_windows)
@@ -320,7 +354,8 @@ def friction(ctx: AotContext) -> AotFriction:
         mu_t = warm.mu_tangential if warm_td else ctx.mu_tangential
     else:
         h_ctx = dataclasses.replace(
-            ctx, settings=harmonic.HarmonicSettings(s.harmonics, s.eta, s.gain, s.constants),
+            ctx, settings=harmonic.HarmonicSettings(s.harmonics, s.eta, s.gain, s.constants,
+                                                s.damping),
             warm_start=None if warm is None else warm.harmonic)
         h = harmonic.friction(h_ctx)
         why = needs_time_domain(h.diagnostics, ctx.operation) + _resonance(ctx)
@@ -352,7 +387,10 @@ def friction(ctx: AotContext) -> AotFriction:
                    "reasons": tuple(why),
                    "windows": int(r.periods), "periodic": bool(r.converged),
                    "td_nodes": int(grid.md.size), "td_steps": int(r.n_steps),
-                   "td_dt": float(problem.dt), "window": float(problem.window)}
+                   "td_dt": float(problem.dt), "window": float(problem.window),
+                   "td_top": problem.top, "td_work_J": (float(r.excitation_work),
+                                                       float(r.friction_work),
+                                                       float(r.viscous_work))}
     return AotFriction(mu_ax, mu_t, tuple(zones),
                        np.interp(ctx.mesh.md_e, grid.md_e, u_e), tuple(warnings),
                        MappingProxyType(diagnostics),

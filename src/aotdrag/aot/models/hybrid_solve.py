@@ -22,6 +22,9 @@ What, per window of length T (the tools' common period):
   u += K^-1 F - u_bar, and the window-mean velocity (u(T) - u(0)) / T, the creep, is
   taken out of v. Both corrections vanish on a periodic solution, so the solution sought
   is unchanged; they remove the slow mode's energy in one step instead of its decay.
+  With a hook K holds its spring at the top node; a viscous damping's window-mean force
+  -C creep vanishes with the creep taken out, so F is the friction alone (measured
+  against adding it: docs/aot-models.md, "Damping in the hybrid's time domain").
 * **Stop on the mean friction** (what feeds the T&D, through the coefficient change per
   element): after the projection, when the envelope changes by at most ``tol`` of its
   largest value from one window to the next and the total window-mean friction by at most
