@@ -73,17 +73,56 @@ def cases(n_family, n_wide):
     return out
 
 
-def compare(case):
+def compare(case, coupled=0, hybrid=False):
     from aotdrag.analysis.validation import compare_depth
     t0 = time.perf_counter()
-    cmp = compare_depth(case, coupled_iterations=0)
+    cmp = compare_depth(case, coupled_iterations=coupled)
     row, dyn = cmp.row, cmp.dynamic
-    return {"tool_work_J": dyn.excitation_work, "friction_work_J": dyn.friction_work,
-            "viscous_work_J": dyn.viscous_work, "gain_model_N": row.gain_averaged_N, "gain_dynamic_N": row.gain_dynamic_N,
-            "gain_dynamic_tnd_N": row.gain_dynamic_tnd_N, "diff_pct": row.diff_pct,
-            "L_model_m": row.L_analytic_m, "L_dynamic_m": row.L_dynamic_m,
-            "zone_at_boundary": row.zone_at_boundary, "converged": bool(row.converged),
-            "periods": int(row.periods), "seconds": time.perf_counter() - t0}
+    out = {"tool_work_J": dyn.excitation_work, "friction_work_J": dyn.friction_work,
+           "viscous_work_J": dyn.viscous_work, "gain_model_N": row.gain_averaged_N,
+           "gain_dynamic_N": row.gain_dynamic_N,
+           "gain_dynamic_tnd_N": row.gain_dynamic_tnd_N, "diff_pct": row.diff_pct,
+           "gain_dynamic_coupled_N": row.gain_dynamic_coupled_N,
+           "coupled_iterations": int(row.coupled_iterations),
+           "L_model_m": row.L_analytic_m, "L_dynamic_m": row.L_dynamic_m,
+           "zone_at_boundary": row.zone_at_boundary, "converged": bool(row.converged),
+           "periods": int(row.periods), "seconds": time.perf_counter() - t0}
+    if hybrid:
+        out |= hybrid_columns(case)
+    return out
+
+
+def hybrid_columns(case):
+    """The ``hybrid`` model on the same case and damping: its coupled gain with
+    ``time_domain: auto`` (and whether that solved in time, and why, from one pass at the
+    T&D's contact force) and with ``time_domain: always``, and the time-domain pass's work
+    per window (tool, friction, viscous)."""
+    import warnings
+
+    from aotdrag import model
+    from aotdrag.aot import models as aot_models
+    from aotdrag.aot.models import hybrid
+    out = {}
+    for mode in ("auto", "always"):
+        c = case.replace(aot_model="hybrid",
+                         aot_options={**(case.aot_options or {}), "time_domain": mode})
+        t0 = time.perf_counter()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            r = model.run(c)
+            mesh, op = r.mesh, c.operation
+            ctx = aot_models.context("hybrid", mesh, op, r.base.contact_force,
+                                     [a for a in mesh.aots if a.active], c.aot_options)
+            d = hybrid.friction(ctx).diagnostics
+        key = "hybrid" if mode == "auto" else "hybrid_td"
+        out |= {f"gain_{key}_N": r.with_aot.hookload - r.base.hookload,
+                f"{key}_time_domain": bool(d["time_domain"]),
+                f"{key}_reasons": list(d.get("reasons", ())),
+                f"{key}_seconds": time.perf_counter() - t0}
+        if d["time_domain"]:
+            out[f"{key}_work_J"] = list(d["td_work_J"])
+            out[f"{key}_top"] = d["td_top"]
+    return out
 
 
 def optimum(case, free, positions=None):
@@ -112,16 +151,25 @@ def main(argv=None):
     ap.add_argument("--optimize", action="store_true")
     ap.add_argument("--no-lateral", action="store_true", help="skip the two lateral cases")
     ap.add_argument("--out", default="/tmp/bench_damping.jsonl")
+    ap.add_argument("--hybrid", action="store_true",
+                    help="add the hybrid model's columns (time_domain auto and always)")
+    ap.add_argument("--coupled", type=int, default=0,
+                    help="extra coupling passes of the dynamics (gain_dynamic_coupled_N)")
+    ap.add_argument("--wide-only", default=None,
+                    help="comma-separated indices of the wide family to run (with --wide)")
     a = ap.parse_args(argv)
     out = Path(a.out)
+    only = None if a.wide_only is None else {int(i) for i in a.wide_only.split(",")}
     for k, (name, text) in enumerate(cases(a.family, a.wide)):
         if a.no_lateral and k < 2:
+            continue
+        if only is not None and k >= 2 + a.family and k - 2 - a.family not in only:
             continue
         case = aotdrag.load_case(text)
         settings = a.settings if k < 2 else a.family_settings
         for s in settings.split(","):
             rec = {"case": name, "setting": s,
-                   **compare(with_damping(case, damping_of(s, case)))}
+                   **compare(with_damping(case, damping_of(s, case)), a.coupled, a.hybrid)}
             print(json.dumps(rec), flush=True)
             with out.open("a") as f:
                 f.write(json.dumps(rec) + "\n")
@@ -164,9 +212,31 @@ def summary(path):
                   f" kN ({shift('gain_dynamic_tnd_N'):+5.1f} %)  direct "
                   f"{r['gain_dynamic_N'] / 1e3:7.1f} kN ({shift('gain_dynamic_N'):+5.1f} %)  "
                   f"gap {gap:+5.1f} %  L {r['L_dynamic_m']:5.0f} m {r['zone_at_boundary']}")
+    hybrid_summary(by)
     for r in rows:
         if "optimize" in r:
             print(r)
+
+
+def hybrid_summary(by):
+    """Rows run with ``--hybrid --coupled N``: the gains (kN) of the coupled dynamics,
+    the harmonic model (the case's), the hybrid (auto; ``*`` when it solved in time) and
+    the hybrid's time domain (always), each with its gap to the dynamics with the same
+    damping, and the time-domain pass's energy residual (tool + friction + viscous work,
+    % of the tool's)."""
+    for name, d in by.items():
+        for s, r in d.items():
+            if "gain_hybrid_td_N" not in r or not r.get("coupled_iterations"):
+                continue
+            ref = r["gain_dynamic_coupled_N"]
+
+            def cell(key, r=r, ref=ref):
+                return f"{r[key] / 1e3:7.1f} ({100 * (r[key] / ref - 1):+5.1f} %)"
+            w = r.get("hybrid_td_work_J") or [math.nan] * 3
+            print(f"{name[:40]:40s} {s:6s} dyn {ref / 1e3:7.1f}  harmonic "
+                  f"{cell('gain_model_N')}  hybrid{'*' if r['hybrid_time_domain'] else ' '} "
+                  f"{cell('gain_hybrid_N')}  td {cell('gain_hybrid_td_N')}  "
+                  f"residual {100 * sum(w) / w[0]:+.2f} %  top {r.get('hybrid_td_top')}")
 
 
 if __name__ == "__main__":
