@@ -19,6 +19,16 @@ position and the warning.
     .venv/bin/python benchmarks/bench_damping.py --family 22 --wide 4 --optimize \
         --out /tmp/bench_damping.json
 
+``--hybrid`` adds the ``hybrid`` model's coupled gain on the same case and damping, with
+``time_domain: auto`` and ``always`` (and the time-domain pass's work per window);
+``--coupled N`` runs the dynamics' coupling N more passes (``gain_dynamic_coupled_N``, the
+reference the hybrid is measured against); ``--multi 0,4`` adds wells of the multi-tool
+family of ``tests/well_family_wide.py``:
+
+    .venv/bin/python benchmarks/bench_damping.py --family 0 --hybrid --coupled 3
+    .venv/bin/python benchmarks/bench_damping.py --no-lateral --family 0 --wide 12 \
+        --wide-only 2,3,5,10,11 --multi 0,4 --family-settings off,all --hybrid --coupled 3
+
 Results are appended to ``--out`` as they come (JSON lines), so an interrupted run keeps
 what it measured. Numbers in docs/aot-models.md ("Damping beyond friction") and
 benchmarks/README.md.
@@ -58,7 +68,7 @@ def with_damping(case, damping):
     return case.replace(aot_options=opts)
 
 
-def cases(n_family, n_wide):
+def cases(n_family, n_wide, multi=()):
     from test_limits_wells import lateral_text
     out = [("lateral-6.5km tool 138 m MD (vertical)",
             lateral_text(aot_model="harmonic", aot_from_bit=6500.0 - 138.0, wob_klbf=5.0)),
@@ -70,6 +80,10 @@ def cases(n_family, n_wide):
     if n_wide:
         from well_family_wide import wide_family
         out += [(n, t) for n, t, _ in wide_family()[:n_wide]]
+    if multi:
+        from well_family_wide import multitool_family
+        fam = multitool_family(max(multi) + 1)
+        out += [(fam[k][0], fam[k][1]) for k in multi]
     return out
 
 
@@ -157,18 +171,23 @@ def main(argv=None):
                     help="extra coupling passes of the dynamics (gain_dynamic_coupled_N)")
     ap.add_argument("--wide-only", default=None,
                     help="comma-separated indices of the wide family to run (with --wide)")
+    ap.add_argument("--multi", default="",
+                    help="comma-separated indices of tests/well_family_wide.py's multi-tool "
+                         "family to run after the others")
     a = ap.parse_args(argv)
+    multi = tuple(int(i) for i in a.multi.split(",") if i.strip())
     out = Path(a.out)
     only = None if a.wide_only is None else {int(i) for i in a.wide_only.split(",")}
-    for k, (name, text) in enumerate(cases(a.family, a.wide)):
+    for k, (name, text) in enumerate(cases(a.family, a.wide, multi)):
         if a.no_lateral and k < 2:
             continue
-        if only is not None and k >= 2 + a.family and k - 2 - a.family not in only:
+        if only is not None and 2 + a.family <= k < 2 + a.family + a.wide \
+                and k - 2 - a.family not in only:
             continue
         case = aotdrag.load_case(text)
         settings = a.settings if k < 2 else a.family_settings
         for s in settings.split(","):
-            rec = {"case": name, "setting": s,
+            rec = {"case": name, "setting": s, "model": case.aot_model,
                    **compare(with_damping(case, damping_of(s, case)), a.coupled, a.hybrid)}
             print(json.dumps(rec), flush=True)
             with out.open("a") as f:
