@@ -88,13 +88,15 @@ def test_each_part_agrees_with_the_coupled_dynamics(vertical, part):
 
 def test_both_drivers_and_the_frequency_domain_read_the_damping():
     """The dynamics' own driver (``driver: periodic``) and the reduced one give the same
-    damped gain; ``time_domain: never`` (and ``auto`` here, no limit signalled) is the
-    harmonic model with the same damping, exactly, which differs from the undamped one."""
+    damped gain; ``time_domain: never`` (and ``auto`` here, no limit signalled without
+    tool-joint contact) is the harmonic model with the same damping, exactly, which
+    differs from the undamped one."""
     case = _well(**VERTICAL)
     d = _damping(case, "all")
     g_r, _ = _gain(_with(case, "hybrid", d, time_domain="always"))
     g_p, _ = _gain(_with(case, "hybrid", d, time_domain="always", driver="periodic"))
     assert abs(g_p / g_r - 1) < 0.005
+    d = dataclasses.replace(d, joint_force=0.0)
     g_h, _ = _gain(_with(case, "harmonic", d))
     g_h0, _ = _gain(_with(case, "harmonic", None))
     assert abs(g_h / g_h0 - 1) > 0.1
@@ -103,6 +105,23 @@ def test_both_drivers_and_the_frequency_domain_read_the_damping():
         assert g == pytest.approx(g_h, rel=1e-12)
         out = hybrid.friction(_context(case, {"time_domain": mode, "damping": d}))
         assert out.diagnostics["time_domain"] is False
+
+
+def test_joint_contact_at_a_tool_routes_to_the_time_domain():
+    """With tool-joint contact on, a tool where the T&D has no contact (the vertical) is
+    outside the harmonic model's verified range (``joint_contact``; measured 7.3 % short on
+    the issue's lateral): ``auto`` solves in time there and gives ``always``'s answer;
+    without joints, or with the tool in the lateral, it does not."""
+    vertical, lateral = _well(**VERTICAL), _well(tools=((150, 8, 20),))
+    joints = _damping(vertical, "joints")
+    assert "joint_contact" in hybrid.a_priori_reasons(_context(vertical, {"damping": joints}))
+    for case, d in ((vertical, _damping(vertical, "hook")), (lateral, joints)):
+        assert "joint_contact" not in hybrid.a_priori_reasons(_context(case, {"damping": d}))
+    g_auto, _ = _gain(_with(vertical, "hybrid", joints))
+    g_td, _ = _gain(_with(vertical, "hybrid", joints, time_domain="always"))
+    g_h, _ = _gain(_with(vertical, "harmonic", joints))
+    assert g_auto == pytest.approx(g_td, rel=1e-12)
+    assert g_auto != pytest.approx(g_h, rel=1e-3)
 
 
 def test_damping_off_is_todays_hybrid(monkeypatch):

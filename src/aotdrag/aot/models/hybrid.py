@@ -13,7 +13,8 @@ string at rest (no slip, no rotation: the describing function's zone is 36 % lon
 is this model's own: the string below the lowest tool near its quarter-wave resonance
 with the free bit (``bit_resonance``, :func:`bit_resonance_ratio`), where the harmonic
 model was measured at the edge of 5 % (near-bit tools on 3D wells, docs/aot-models.md,
-"Third round").
+"Third round"), and with the case's tool-joint contact a tool where that contact is the
+only load (``joint_contact``: a tool in the vertical, measured 7.3 % short).
 
 There, and only there (``time_domain: auto``), this model integrates Eq. 3 with the exact
 Eq. 1 friction (the explicit central-difference kernel with node-local stick/slip
@@ -160,7 +161,25 @@ def _resonance(ctx: AotContext) -> list[str]:
     resonance with the free bit (:func:`bit_resonance_ratio` in :data:`RESONANCE_BAND`),
     else ``[]``."""
     r = bit_resonance_ratio(ctx.mesh, ctx.tools)
-    return ["bit_resonance"] if RESONANCE_BAND[0] <= r <= RESONANCE_BAND[1] else []
+    why = ["bit_resonance"] if RESONANCE_BAND[0] <= r <= RESONANCE_BAND[1] else []
+    return why + _joint_contact(ctx)
+
+
+def _joint_contact(ctx: AotContext) -> list[str]:
+    """``["joint_contact"]`` when the case's damping has tool-joint contact and a tool sits
+    where that contact is the string's only load (the T&D's contact force below the
+    joints' minimum normal load, a tool in the vertical), else ``[]``. There the harmonic
+    model was measured 7.3 % short of the coupled dynamics (the issue's lateral with the
+    tool at 138 m MD, docs/aot-models.md, "Damping in the hybrid's time domain")."""
+    d = getattr(ctx.settings, "damping", None)
+    if d is None or not d.joint_force > 0:
+        return []
+    f_min = d.joint_force / d.joint_spacing
+    fn = np.asarray(ctx.contact_force, float)
+    md_e = np.asarray(ctx.mesh.md_e, float)
+    at = [fn[min(int(np.searchsorted(md_e, a.md)), fn.size - 1)] for a in ctx.tools
+          if a.force > 0]
+    return ["joint_contact"] if any(f < f_min for f in at) else []
 
 
 def needs_time_domain(diagnostics, op) -> list[str]:
@@ -185,7 +204,8 @@ def a_priori_reasons(ctx: AotContext) -> list[str]:
     peak on a sliding string, several tools, the string at rest; and the string below the
     lowest tool near its quarter-wave resonance with the free bit (``bit_resonance``,
     :func:`bit_resonance_ratio` in :data:`RESONANCE_BAND`: a near-bit tool at a frequency
-    close to c / (4 d), where the harmonic model was measured at the edge of 5 %)."""
+    close to c / (4 d), where the harmonic model was measured at the edge of 5 %); and a
+    tool where the case's tool-joint contact is the only load (``joint_contact``)."""
     op, mesh = ctx.operation, ctx.mesh
     loaded = np.asarray(ctx.contact_force) > 0
     why = []
