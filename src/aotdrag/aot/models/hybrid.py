@@ -161,8 +161,13 @@ def _resonance(ctx: AotContext) -> list[str]:
     resonance with the free bit (:func:`bit_resonance_ratio` in :data:`RESONANCE_BAND`),
     else ``[]``."""
     r = bit_resonance_ratio(ctx.mesh, ctx.tools)
-    why = ["bit_resonance"] if RESONANCE_BAND[0] <= r <= RESONANCE_BAND[1] else []
-    return why + _joint_contact(ctx)
+    return ["bit_resonance"] if RESONANCE_BAND[0] <= r <= RESONANCE_BAND[1] else []
+
+
+def _own_reasons(ctx: AotContext) -> list[str]:
+    """This model's own reasons, beside the harmonic model's signals: ``bit_resonance``
+    and ``joint_contact``."""
+    return _resonance(ctx) + _joint_contact(ctx)
 
 
 def _joint_contact(ctx: AotContext) -> list[str]:
@@ -216,7 +221,7 @@ def a_priori_reasons(ctx: AotContext) -> list[str]:
         why.append("several_tools")
     if op.axial_speed == 0 and not op.rotary_speed > 0:
         why.append("at_rest")
-    return why + _resonance(ctx)
+    return why + _own_reasons(ctx)
 
 
 def _zones(ctx: AotContext, tools):
@@ -258,12 +263,13 @@ def time_domain_bar(mesh, op, grid, damping, omega):
     """(grid, :class:`~aotdrag.dynamics.periodic.Bar`) of the time-domain solve on the
     reduced ``grid``, with the case's ``damping``
     (:class:`~aotdrag.dynamics.damping.Damping` or None) as the coupled dynamics take it
-    (:func:`aotdrag.dynamics.string.simulate`): :func:`~aotdrag.dynamics.damping.
-    grid_damping` on this grid at the lowest tool frequency ``min(omega)`` (rad/s), the
-    mud's viscous damping (D1) per element, the tool joints' minimum normal load (the
-    grid's contact force raised to it, which the coefficient change is then measured
-    over, as the dynamics measure it), and the hook's spring-mass top (D2; top
-    ``"hook"``, else held). Without damping the grid is returned as it is."""
+    (:func:`aotdrag.dynamics.string.simulate`):
+    :func:`~aotdrag.dynamics.damping.grid_damping` on this grid at the lowest tool
+    frequency ``min(omega)`` (rad/s), the mud's viscous damping (D1) per element, the
+    tool joints' minimum normal load (the grid's contact force raised to it, which the
+    coefficient change is then measured over, as the dynamics measure it), and the hook's
+    spring-mass top (D2; top ``"hook"``, else held). Without damping the grid is returned
+    as it is."""
     from ...dynamics.damping import grid_damping
     from ...dynamics.periodic import Bar
     extra = grid_damping(damping, mesh, grid.md, float(np.min(omega)),
@@ -378,7 +384,7 @@ def friction(ctx: AotContext) -> AotFriction:
                                                 s.damping),
             warm_start=None if warm is None else warm.harmonic)
         h = harmonic.friction(h_ctx)
-        why = needs_time_domain(h.diagnostics, ctx.operation) + _resonance(ctx)
+        why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
         use = s.time_domain == "always" or (s.time_domain == "auto" and bool(why))
         if not use:
             return dataclasses.replace(h, warm_start=HybridWarmStart(h.warm_start),
