@@ -319,6 +319,7 @@ def run(case, bit_depth: float | None = None, operation: Operation | None = None
 _REASONS = {"static_peak": "Eq. 1's static peak", "several_tools": "several tools",
             "at_rest": "string at rest", "bit_resonance": "near-bit quarter-wave resonance",
             "fallback": "frequency-domain solve collapsed",
+            "joint_contact": "tool-joint damping with a tool in the vertical",
             "not_converged": "frequency-domain solve did not converge"}
 
 

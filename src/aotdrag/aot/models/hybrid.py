@@ -13,7 +13,8 @@ string at rest (no slip, no rotation: the describing function's zone is 36 % lon
 is this model's own: the string below the lowest tool near its quarter-wave resonance
 with the free bit (``bit_resonance``, :func:`bit_resonance_ratio`), where the harmonic
 model was measured at the edge of 5 % (near-bit tools on 3D wells, docs/aot-models.md,
-"Third round").
+"Third round"), and with the case's tool-joint contact a tool where that contact is the
+only load (``joint_contact``: a tool in the vertical, measured 7.3 % short).
 
 There, and only there (``time_domain: auto``), this model integrates Eq. 3 with the exact
 Eq. 1 friction (the explicit central-difference kernel with node-local stick/slip
@@ -34,6 +35,13 @@ coupled to the T&D as ``harmonic`` is (:func:`.coupling.fixed_point`).
 
 ``time_domain: always`` forces the time-domain solve, ``never`` returns the harmonic
 model's answer (with its warnings).
+
+The case's damping beyond friction (``damping:``, :mod:`aotdrag.dynamics.damping`) is read
+by both branches as the coupled dynamics read it: the harmonic solve gets it as the
+``harmonic`` model does, the time-domain solve maps it onto its own reduced grid
+(:func:`time_domain_bar`: the mud's viscous damping per element, the tool joints' minimum
+normal load, the hook's spring-mass top), for the reduced driver and the dynamics' driver
+alike (docs/aot-models.md, "Damping in the hybrid's time domain (issue 20)").
 """
 
 from __future__ import annotations
@@ -64,6 +72,7 @@ __all__ = [
     "friction",
     "hybrid_straight",
     "needs_time_domain",
+    "time_domain_bar",
     "time_domain_grid",
 ]
 
@@ -100,7 +109,9 @@ class HybridSettings:
     :data:`HYBRID_TOL`). max_windows : (None: :data:`HYBRID_MAX_WINDOWS`).
     driver : ``"reduced"`` (:func:`.hybrid_solve.run_reduced`; the dynamics' driver
     where Eq. 1 weakens with velocity) or ``"periodic"`` (always the dynamics' driver,
-    :func:`aotdrag.dynamics.periodic.run_periodic`)."""
+    :func:`aotdrag.dynamics.periodic.run_periodic`). damping :
+    :class:`aotdrag.dynamics.damping.Damping` (the case's ``damping:``) or None: read by
+    both the harmonic solve and the time-domain one, as the coupled dynamics read it."""
 
     harmonics: int | None = None
     eta: float | None = None
@@ -112,6 +123,7 @@ class HybridSettings:
     tol: float | None = None
     max_windows: int | None = None
     driver: str = "reduced"
+    damping: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,6 +164,29 @@ def _resonance(ctx: AotContext) -> list[str]:
     return ["bit_resonance"] if RESONANCE_BAND[0] <= r <= RESONANCE_BAND[1] else []
 
 
+def _own_reasons(ctx: AotContext) -> list[str]:
+    """This model's own reasons, beside the harmonic model's signals: ``bit_resonance``
+    and ``joint_contact``."""
+    return _resonance(ctx) + _joint_contact(ctx)
+
+
+def _joint_contact(ctx: AotContext) -> list[str]:
+    """``["joint_contact"]`` when the case's damping has tool-joint contact and a tool sits
+    where that contact is the string's only load (the T&D's contact force below the
+    joints' minimum normal load, a tool in the vertical), else ``[]``. There the harmonic
+    model was measured 7.3 % short of the coupled dynamics (the issue's lateral with the
+    tool at 138 m MD, docs/aot-models.md, "Damping in the hybrid's time domain")."""
+    d = getattr(ctx.settings, "damping", None)
+    if d is None or not d.joint_force > 0:
+        return []
+    f_min = d.joint_force / d.joint_spacing
+    fn = np.asarray(ctx.contact_force, float)
+    md_e = np.asarray(ctx.mesh.md_e, float)
+    at = [fn[min(int(np.searchsorted(md_e, a.md)), fn.size - 1)] for a in ctx.tools
+          if a.force > 0]
+    return ["joint_contact"] if any(f < f_min for f in at) else []
+
+
 def needs_time_domain(diagnostics, op) -> list[str]:
     """Why the harmonic solution (its ``diagnostics``) is outside its verified range in
     operation ``op``: a list of reasons (empty: the harmonic answer stands)."""
@@ -174,7 +209,8 @@ def a_priori_reasons(ctx: AotContext) -> list[str]:
     peak on a sliding string, several tools, the string at rest; and the string below the
     lowest tool near its quarter-wave resonance with the free bit (``bit_resonance``,
     :func:`bit_resonance_ratio` in :data:`RESONANCE_BAND`: a near-bit tool at a frequency
-    close to c / (4 d), where the harmonic model was measured at the edge of 5 %)."""
+    close to c / (4 d), where the harmonic model was measured at the edge of 5 %); and a
+    tool where the case's tool-joint contact is the only load (``joint_contact``)."""
     op, mesh = ctx.operation, ctx.mesh
     loaded = np.asarray(ctx.contact_force) > 0
     why = []
@@ -185,7 +221,7 @@ def a_priori_reasons(ctx: AotContext) -> list[str]:
         why.append("several_tools")
     if op.axial_speed == 0 and not op.rotary_speed > 0:
         why.append("at_rest")
-    return why + _resonance(ctx)
+    return why + _own_reasons(ctx)
 
 
 def _zones(ctx: AotContext, tools):
@@ -223,6 +259,31 @@ def time_domain_grid(mesh, contact_force, mu_reference, tools, op, per_wavelengt
                       v_rot=v_rot)
 
 
+def time_domain_bar(mesh, op, grid, damping, omega):
+    """(grid, :class:`~aotdrag.dynamics.periodic.Bar`) of the time-domain solve on the
+    reduced ``grid``, with the case's ``damping``
+    (:class:`~aotdrag.dynamics.damping.Damping` or None) as the coupled dynamics take it
+    (:func:`aotdrag.dynamics.string.simulate`):
+    :func:`~aotdrag.dynamics.damping.grid_damping` on this grid at the lowest tool
+    frequency ``min(omega)`` (rad/s), the mud's viscous damping (D1) per element, the
+    tool joints' minimum normal load (the grid's contact force raised to it, which the
+    coefficient change is then measured over, as the dynamics measure it), and the hook's
+    spring-mass top (D2; top ``"hook"``, else held). Without damping the grid is returned
+    as it is."""
+    from ...dynamics.damping import grid_damping
+    from ...dynamics.periodic import Bar
+    extra = grid_damping(damping, mesh, grid.md, float(np.min(omega)),
+                         getattr(op, "block_weight", 0.0) or 0.0)
+    c_visc = hook = None
+    if extra is not None:
+        grid = dataclasses.replace(grid, contact_force=np.maximum(grid.contact_force,
+                                                                  extra.f_min))
+        c_visc = extra.c if np.any(extra.c > 0) else None
+        hook = extra.top
+    return grid, Bar(grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d,
+                     grid.v0, "fixed" if hook is None else "hook", "free", c_visc, hook)
+
+
 def _start(warm: HybridWarmStart | None, harmonic_warm, tools, md):
     """Initial (u, v^-1/2) on nodes ``md``: the previous time-domain state where there is
     one (interpolated onto this grid), else the harmonic solution at t = 0."""
@@ -245,7 +306,7 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
     response, grid, problem)."""
     from ...dynamics.envelope import DEFAULT_THRESHOLD, influence_extent
     from ...dynamics.lumping import coefficient_change
-    from ...dynamics.periodic import AxialProblem, Bar, Drive, PeriodicOptions, run_periodic
+    from ...dynamics.periodic import AxialProblem, Drive, PeriodicOptions, run_periodic
     from ...dynamics.string import MAX_WINDOW_PERIODS
     from .hybrid_solve import ReducedOptions, run_reduced
     mesh, op = ctx.mesh, ctx.operation
@@ -259,11 +320,10 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
         raise InputError(f"the tools' frequencies {[a.frequency for a in tools]} Hz have no "
                          f"common period within {MAX_WINDOW_PERIODS} periods; round them",
                          "tools")
+    grid, bar = time_domain_bar(mesh, op, grid, s.damping, omega)
     problem = AxialProblem.build(
-        Bar(grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d, grid.v0,
-            "fixed", "free"),
-        Drive(grid.tool_nodes, [a.force for a in tools], omega, float(op.axial_speed),
-              grid.v_rot), mu_reference=grid.mu_ref, window=window, tool_field="tools")
+        bar, Drive(grid.tool_nodes, [a.force for a in tools], omega, float(op.axial_speed),
+                   grid.v_rot), mu_reference=grid.mu_ref, window=window, tool_field="tools")
     u0, v0 = _start(warm, harmonic_warm, tools, np.asarray(grid.md, float))
     tol = HYBRID_TOL if s.tol is None else float(s.tol)
     windows = HYBRID_MAX_WINDOWS if s.max_windows is None else int(s.max_windows)
@@ -320,10 +380,11 @@ def friction(ctx: AotContext) -> AotFriction:
         mu_t = warm.mu_tangential if warm_td else ctx.mu_tangential
     else:
         h_ctx = dataclasses.replace(
-            ctx, settings=harmonic.HarmonicSettings(s.harmonics, s.eta, s.gain, s.constants),
+            ctx, settings=harmonic.HarmonicSettings(s.harmonics, s.eta, s.gain, s.constants,
+                                                s.damping),
             warm_start=None if warm is None else warm.harmonic)
         h = harmonic.friction(h_ctx)
-        why = needs_time_domain(h.diagnostics, ctx.operation) + _resonance(ctx)
+        why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
         use = s.time_domain == "always" or (s.time_domain == "auto" and bool(why))
         if not use:
             return dataclasses.replace(h, warm_start=HybridWarmStart(h.warm_start),
@@ -352,7 +413,10 @@ def friction(ctx: AotContext) -> AotFriction:
                    "reasons": tuple(why),
                    "windows": int(r.periods), "periodic": bool(r.converged),
                    "td_nodes": int(grid.md.size), "td_steps": int(r.n_steps),
-                   "td_dt": float(problem.dt), "window": float(problem.window)}
+                   "td_dt": float(problem.dt), "window": float(problem.window),
+                   "td_top": problem.top, "td_work_J": (float(r.excitation_work),
+                                                       float(r.friction_work),
+                                                       float(r.viscous_work))}
     return AotFriction(mu_ax, mu_t, tuple(zones),
                        np.interp(ctx.mesh.md_e, grid.md_e, u_e), tuple(warnings),
                        MappingProxyType(diagnostics),
