@@ -270,3 +270,66 @@ def test_common_period():
     assert hybrid.common_period([16, 20]) == pytest.approx(0.25)
     assert hybrid.common_period([22, 10, 26]) == pytest.approx(0.5)
     assert hybrid.common_period([14.1, 20.2]) == pytest.approx(10.0)
+
+
+def _problem(case):
+    """The hybrid's time-domain problem of ``case`` (its grid, from rest)."""
+    ctx = _context(case)
+    tools = [a for a in ctx.tools if a.force > 0]
+    return hybrid._time_domain(ctx, ctx.settings, tools, None, None)[3]
+
+
+def test_the_settled_driver_is_the_dynamics_driver_where_the_motion_is_periodic():
+    """Where the per-window test stops it, the hybrid's driver with the block test
+    (hybrid_solve.run_settled) gives the dynamics' driver's answer (same
+    windows, same statistics window, to rounding); with the block test off always."""
+    from aotdrag.aot.models.hybrid_solve import run_settled
+    from aotdrag.dynamics.periodic import PeriodicOptions, run_periodic
+    problem = _problem(_well(**AT_REST))
+    plain = run_periodic(problem, PeriodicOptions(1e-3, 2, 2000), name="hybrid")
+    for block in (0, 10**6):
+        r = run_settled(problem, 1e-3, 2, 2000, block=block)
+        assert r.periods == plain.periods and not r.stationary
+        np.testing.assert_allclose(r.mean_friction, plain.mean_friction, rtol=1e-12,
+                                   atol=1e-12 * np.max(np.abs(plain.mean_friction)))
+        np.testing.assert_array_equal(r.envelope, plain.envelope)
+
+
+def test_the_block_test_passes_a_steady_ripple_and_not_a_drift():
+    """The stationarity test (hybrid_solve._Blocks): an envelope that alternates by 2 %
+    from window to window about a fixed mean (not periodic in one window, steady) passes
+    after two blocks; one that drifts by 0.1 % per window (a transient) never does, nor
+    does a steady envelope whose total friction drifts."""
+    from aotdrag.aot.models.hybrid_solve import _Blocks
+    n, M, m = 5, 10, np.ones(5)
+
+    def stats(env, fric):
+        return (-env * np.ones(n), env * np.ones(n), np.zeros(n), -np.ones(n), np.ones(n),
+                fric * M * np.ones(n), np.zeros(n), np.zeros(n))
+
+    def first_pass(envs, frics, size=4):
+        b = _Blocks(size, 1e-3)
+        return next((k + 1 for k, (e, f) in enumerate(zip(envs, frics))
+                     if b.add(stats(e, f), M, m)), None)
+
+    k = np.arange(200)
+    assert first_pass(1 + 0.02 * (-1.0) ** k, np.ones(200)) == 8
+    assert first_pass(1 + 1e-3 * k, np.ones(200)) is None
+    assert first_pass(np.ones(200), 1 + 1e-3 * k) is None
+
+
+def test_at_rest_every_coupling_pass_starts_from_rest():
+    """At rest the stuck string holds the tension its path left, so a pass started from
+    another state settles elsewhere: each pass starts from rest, as the dynamics' passes
+    do, and a previous state handed in changes nothing (bit for bit)."""
+    case = _well(**AT_REST)
+    ctx = _context(case)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        cold = hybrid.friction(ctx)
+        rng = np.random.default_rng(1)
+        ws = cold.warm_start
+        other = dataclasses.replace(ws, u=ws.u + 1e-3 * rng.standard_normal(ws.u.size))
+        warm = hybrid.friction(dataclasses.replace(ctx, warm_start=other))
+    assert cold.diagnostics["time_domain"] and warm.diagnostics["time_domain"]
+    np.testing.assert_array_equal(cold.mu_axial, warm.mu_axial)

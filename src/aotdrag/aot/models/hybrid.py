@@ -229,7 +229,9 @@ def _start(warm: HybridWarmStart | None, harmonic_warm, tools, md):
     if warm is not None and warm.u is not None:
         if warm.md.shape == md.shape and np.array_equal(warm.md, md):
             return warm.u, warm.v
-        return np.interp(md, warm.md, warm.u), np.interp(md, warm.md, warm.v)
+        # a neighbour's (another bit depth): the tools sit at the same distance from the bit
+        x, xw = md[-1] - md[::-1], warm.md[-1] - warm.md[::-1]
+        return (np.interp(x, xw, warm.u[::-1])[::-1], np.interp(x, xw, warm.v[::-1])[::-1])
     u, v = np.zeros(md.size), np.zeros(md.size)
     if harmonic_warm is None:
         return u, v
@@ -245,9 +247,9 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
     response, grid, problem)."""
     from ...dynamics.envelope import DEFAULT_THRESHOLD, influence_extent
     from ...dynamics.lumping import coefficient_change
-    from ...dynamics.periodic import AxialProblem, Bar, Drive, PeriodicOptions, run_periodic
+    from ...dynamics.periodic import AxialProblem, Bar, Drive
     from ...dynamics.string import MAX_WINDOW_PERIODS
-    from .hybrid_solve import ReducedOptions, run_reduced
+    from .hybrid_solve import STATIONARY_BLOCK, ReducedOptions, run_reduced, run_settled
     mesh, op = ctx.mesh, ctx.operation
     per = HYBRID_ELEMENTS_PER_WAVELENGTH if s.elements_per_wavelength is None \
         else float(s.elements_per_wavelength)
@@ -264,6 +266,9 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
             "fixed", "free"),
         Drive(grid.tool_nodes, [a.force for a in tools], omega, float(op.axial_speed),
               grid.v_rot), mu_reference=grid.mu_ref, window=window, tool_field="tools")
+    at_rest = op.axial_speed == 0 and not op.rotary_speed > 0
+    if at_rest:    # each pass from rest, as the dynamics: the stuck tension is the path's
+        warm = None
     u0, v0 = _start(warm, harmonic_warm, tools, np.asarray(grid.md, float))
     tol = HYBRID_TOL if s.tol is None else float(s.tol)
     windows = HYBRID_MAX_WINDOWS if s.max_windows is None else int(s.max_windows)
@@ -273,13 +278,9 @@ def _time_domain(ctx: AotContext, s: HybridSettings, tools, harmonic_warm, warm)
     # tension the path left (the projection frees it: 42 against 16 kN on the cheap well of
     # tests/test_hybrid.py). There the dynamics' own driver
     weakening = bool(np.any((grid.mu_s > grid.mu_d) & (grid.contact_force > 0)))
-    at_rest = op.axial_speed == 0 and not op.rotary_speed > 0
     if s.driver == "periodic" or weakening or at_rest:
-        import warnings as _w
-        with _w.catch_warnings():    # non-convergence is said on the result instead
-            _w.simplefilter("ignore", RuntimeWarning)
-            r = run_periodic(problem, PeriodicOptions(tol, 2, windows), u_init=u0,
-                             v_init=v0, name="hybrid")
+        r = run_settled(problem, tol, 2, windows, u_init=u0, v_init=v0,
+                        block=0 if s.driver == "periodic" else STATIONARY_BLOCK)
     else:
         warm_pass = warm is not None and warm.u is not None
         r = run_reduced(problem, ReducedOptions(
@@ -308,7 +309,9 @@ def friction(ctx: AotContext) -> AotFriction:
     warm = ctx.warm_start if isinstance(ctx.warm_start, HybridWarmStart) else None
     tools = [a for a in ctx.tools if a.force > 0]
     why = a_priori_reasons(ctx)
-    warm_td = warm is not None and warm.u is not None
+    # a previous pass's start (this mesh, these tools); a neighbour's (another bit depth,
+    # a sweep) only starts the time domain: its zones and torque coefficient are not here's
+    warm_td = warm is not None and warm.u is not None and _same_place(warm, ctx, tools)
     # without rotation the harmonic solve gives nothing the time domain needs when that is
     # certain and starts from rest (with rotation it gives the torque's coefficient)
     skip = s.time_domain != "never" and (warm_td or (
@@ -351,6 +354,7 @@ def friction(ctx: AotContext) -> AotFriction:
     diagnostics = {**({} if h is None else h.diagnostics), "time_domain": True,
                    "reasons": tuple(why),
                    "windows": int(r.periods), "periodic": bool(r.converged),
+                   "stationary": bool(getattr(r, "stationary", False)),
                    "td_nodes": int(grid.md.size), "td_steps": int(r.n_steps),
                    "td_dt": float(problem.dt), "window": float(problem.window)}
     return AotFriction(mu_ax, mu_t, tuple(zones),
@@ -359,6 +363,15 @@ def friction(ctx: AotContext) -> AotFriction:
                        HybridWarmStart(None if h is None else h.warm_start,
                                        np.asarray(grid.md, float), r.u.copy(), r.v.copy(),
                                        tuple(zones0), mu_t))
+
+
+def _same_place(warm: HybridWarmStart, ctx: AotContext, tools) -> bool:
+    """``warm`` was solved on this mesh with these tools (a coupling pass, not a
+    neighbour at another bit depth)."""
+    return warm.mu_tangential is not None \
+        and np.shape(warm.mu_tangential) == np.shape(ctx.mu_tangential) \
+        and len(warm.zones) == len(tools) \
+        and all(abs(z.md_m - a.md) < 1e-6 for z, a in zip(warm.zones, tools))
 
 
 def _check_settings(s: HybridSettings) -> None:

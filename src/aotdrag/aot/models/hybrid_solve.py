@@ -39,9 +39,140 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import cho_solve_banded, cholesky_banded
 
-from ...dynamics.periodic import PeriodicResponse, window_statistics
+from ...dynamics.periodic import PeriodicOptions, PeriodicResponse, run_periodic, window_statistics
 
-__all__ = ["ReducedOptions", "run_reduced", "static_mean"]
+__all__ = ["STATIONARY_BLOCK", "ReducedOptions", "SettledResponse", "run_reduced", "run_settled",
+           "static_mean"]
+
+#: Windows per block of the stationarity test (:class:`_Blocks`).
+STATIONARY_BLOCK = 20
+#: The total friction's change from block to block must be at most this times tol.
+STATIONARY_DRIFT_FRACTION = 0.2
+
+
+@dataclass(kw_only=True)
+class SettledResponse(PeriodicResponse):
+    """:class:`~aotdrag.dynamics.periodic.PeriodicResponse` of the hybrid's drivers;
+    ``stationary``: the run stopped on the block test (:class:`_Blocks`), its statistics
+    the means over the last block, not one window's."""
+
+    stationary: bool = False
+
+
+class _Blocks:
+    """The stationarity test: the means over consecutive blocks of ``size`` windows of the
+    envelope (relative to its largest value) and of the total window-mean friction (what
+    the T&D reads, relative to itself) change by at most ``tol`` from one block to the
+    next. Where the motion is not periodic but its statistics are steady (a stick-slip
+    near the free bit that does not repeat every window: nearbit-03 at rest, an envelope
+    that moves by 0.5-1 % from window to window, its 20-window mean by 0.01-0.04 %),
+    this stops the run on what the T&D reads, as :func:`run_reduced` does; the mean
+    displacement, which the T&D does not read, need not settle (at rest the stuck string
+    creeps). Where the motion becomes periodic the per-window test stops it first or
+    within a block."""
+
+    def __init__(self, size, tol):
+        self.size, self.tol = int(size), float(tol)
+        self.prev = None
+        self.acc = None
+        self.n = 0
+        self.change = float("inf")
+
+    def add(self, st, M, m):
+        """Add a window's statistics (``window_statistics`` layout, M steps, node masses
+        m); True when a block ended and its means passed the test against the previous
+        block's."""
+        if self.size <= 0:
+            return False
+        row = _window(st, M)
+        self.acc = row if self.acc is None else tuple(a + b for a, b in zip(self.acc, row))
+        self.n += 1
+        if self.n < self.size:
+            return False
+        mean = tuple(a / self.n for a in self.acc)
+        self.acc, self.n = None, 0
+        prev, self.prev = self.prev, mean
+        if prev is None:
+            return False
+        total, total_prev = float(np.sum(mean[2] * m)), float(np.sum(prev[2] * m))
+        self.change = max(float(np.max(np.abs(mean[0] - prev[0])))
+                          / max(float(np.max(mean[0])), 1e-300),
+                          abs(total - total_prev) / max(abs(total), 1e-300)
+                          / STATIONARY_DRIFT_FRACTION)
+        return self.change <= self.tol
+
+
+def _response(problem, stats, work, periods, converged, change, u, v, stationary=False):
+    """The :class:`SettledResponse` of per-node statistics ``stats`` = (envelope, mean u,
+    mean fsum per step, velocity amplitude) (m, m, kernel units, m/s)."""
+    env, mean_u, fmean, vamp = stats
+    m, trib, dt = problem.nodes.m, problem.nodes.trib, problem.dt
+    return SettledResponse(
+        envelope=env, velocity_amplitude=vamp, mean_displacement=mean_u,
+        mean_friction=fmean * m / dt / trib, mean_tension_change=problem.ke * np.diff(mean_u),
+        excitation_work=float(work[0]), friction_work=float(work[1]),
+        viscous_work=float(work[2]), periods=periods, converged=converged, change=change,
+        n_steps=periods * problem.steps, u=u, v=v, stationary=stationary)
+
+
+def _window(st, M):
+    umin, umax, usum, vmin, vmax, fsum = st[:6]
+    return 0.5 * (umax - umin), usum / M, fsum / M, 0.5 * (vmax - vmin)
+
+
+def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STATIONARY_BLOCK,
+                u_init=None, v_init=None) -> SettledResponse:
+    """The dynamics' driver (:func:`aotdrag.dynamics.periodic.run_periodic`: the per-window
+    test on the envelope and the mean displacement, then one statistics window; the same
+    windows and the same answer where it stops there) with the block test of
+    :class:`_Blocks` as a second stop (``block`` windows per block; 0: none). A rotating
+    string keeps :func:`~aotdrag.dynamics.periodic.run_periodic` itself (its test of the
+    mean friction's residue)."""
+    if problem.nodes.rotating or block <= 0:
+        import warnings as _w
+        with _w.catch_warnings():    # non-convergence is said on the result instead
+            _w.simplefilter("ignore", RuntimeWarning)
+            r = run_periodic(problem, PeriodicOptions(tol, min_windows, max_windows),
+                             u_init=u_init, v_init=v_init, name="hybrid")
+        return SettledResponse(**{f: getattr(r, f) for f in r.__dataclass_fields__})
+    nn = problem.n + 1
+    free = np.asarray(problem.free, float)
+    u = np.zeros(nn) if u_init is None else np.array(u_init, dtype=float) * free
+    v = np.zeros(nn) if v_init is None else np.array(v_init, dtype=float) * free
+    state = (u, v)
+    M, T = problem.steps, problem.window
+    blocks = _Blocks(block, tol)
+    env_prev = mean_prev = None
+    change = float("nan")
+    p = 0
+    converged = False
+    while p < max_windows:
+        st = window_statistics(nn)
+        work = problem.advance(True, state, p * T, M, st)
+        p += 1
+        env, mean = 0.5 * (st[1] - st[0]), st[2] / M
+        if env_prev is not None:
+            scale = max(float(np.max(env)), 1e-300)
+            change = max(float(np.max(np.abs(env - env_prev))),
+                         float(np.max(np.abs(mean - mean_prev)))) / scale
+            if p >= min_windows and change <= tol:
+                converged = True
+                break
+        if blocks.add(st, M, problem.nodes.m) and p >= min_windows:
+            return _response(problem, blocks.prev, _work(problem, st, work), p, True,
+                             blocks.change, u, v, stationary=True)
+        env_prev, mean_prev = env, mean
+    st = window_statistics(nn)     # the statistics window, as the dynamics' driver
+    work = problem.advance(True, state, p * T, M, st)
+    p += 1
+    return _response(problem, _window(st, M), _work(problem, st, work), p, converged, change,
+                     u, v)
+
+
+def _work(problem, st, excitation):
+    """(excitation, friction, viscous) work of the window of statistics ``st`` (J)."""
+    m = problem.nodes.m
+    return (float(excitation), float(np.sum(st[6] * m / 2.0)), -float(np.sum(st[7] * m)))
 
 
 @dataclass(frozen=True)
@@ -62,6 +193,7 @@ class ReducedOptions:
     projection_start: int = 6
     drift_windows: int = 10
     drift_fraction: float = 0.2
+    block: int = 0
 
 
 def _stiffness(problem):
@@ -124,6 +256,8 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
     totals = []
     change = float("nan")
     converged = False
+    blocks = _Blocks(options.block, options.tol)
+    stationary = False
     p = 0
     while p < max(options.max_windows, 1):
         st = window_statistics(nn)
@@ -147,6 +281,9 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
             if p >= max(options.min_windows, last_projection + 2) and change <= options.tol:
                 converged = True
                 break
+        if p > last_projection and blocks.add(st, M, m) and p >= options.min_windows:
+            converged = stationary = True
+            break
         if projecting:
             creep = (u - u_start) / T        # the window-mean velocity
             # the mean of u^n, the displacements the forces were computed from
@@ -154,13 +291,7 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
             u += (static_mean(problem, force, factor) - mean_u) * free
             v -= creep * free
         env_prev = env
-    # rebuild the statistics of the last window run (kept in st)
-    umin, umax, usum, vmin, vmax, fsum, wsum, vsum = st
-    trib = problem.nodes.trib
-    mean_u = usum / M
-    return PeriodicResponse(
-        envelope=0.5 * (umax - umin), velocity_amplitude=0.5 * (vmax - vmin),
-        mean_displacement=mean_u, mean_friction=fsum * m / (dt * M) / trib,
-        mean_tension_change=problem.ke * np.diff(mean_u), excitation_work=float(work),
-        friction_work=float(np.sum(wsum * m / 2.0)), viscous_work=-float(np.sum(vsum * m)),
-        periods=p, converged=converged, change=change, n_steps=p * M, u=u, v=v)
+    # the statistics of the last window run (kept in st), or the last block's means
+    return _response(problem, blocks.prev if stationary else _window(st, M),
+                     _work(problem, st, work), p, converged,
+                     blocks.change if stationary else change, u, v, stationary)
