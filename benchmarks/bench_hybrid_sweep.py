@@ -76,8 +76,8 @@ def load(text):
         os.unlink(f.name)
 
 
-def hybrid_row(case) -> dict:
-    c = dataclasses.replace(case, aot_model="hybrid", aot_options={})
+def hybrid_row(case, options=None) -> dict:
+    c = dataclasses.replace(case, aot_model="hybrid", aot_options=dict(options or {}))
     t = time.perf_counter()
     res = model.run(c)
     dt = time.perf_counter() - t
@@ -89,11 +89,20 @@ def hybrid_row(case) -> dict:
             "messages": [w.message for w in res.warnings if w.code == "not_converged"]}
 
 
+#: ``--variants``: name -> aot_options of the hybrid (``periodic``: the dynamics' driver
+#: with no block stop, the third round's driver on these wells)
+VARIANTS = {"default": {}, "periodic": {"driver": "periodic"}}
+
+
 def wells_main(args):
     ref = dynamic_gains()
     only = set(args.only.split(",")) if args.only else None
-    rows = []
+    names = args.variants.split(",")
+    rows = {n: [] for n in names}
     first = True
+    print("| well | dynamic gain [kN] | " + " | ".join(
+        f"{n} gain [kN] | {n} [%] | {n} time [s] | {n} warns" for n in names) + " |")
+    print("|---|---:|" + "---:|---:|---:|---|" * len(names))
     for fam in FAMILIES:
         for name, text, tags in fam():
             short = name.split(" ")[0]
@@ -105,22 +114,28 @@ def wells_main(args):
             if first:                # compile the kernels once, untimed
                 hybrid_row(case)
                 first = False
-            r = hybrid_row(case)
-            if not r["time_domain"]:
-                continue
             g = ref.get(name)
-            err = 100 * (r["gain"] - g) / g if g else float("nan")
-            rows.append((short, r, g, err))
-            print(f"| {short} | {g} | {r['gain']:.2f} | {err:+.2f} | {r['time']:.2f} | "
-                  f"{' '.join(r['warnings']) or '-'} |", flush=True)
-            for m in r["messages"]:
-                print(f"|   {m}")
-    times = [r["time"] for _, r, _, _ in rows]
-    errs = [abs(e) for *_, e in rows if not math.isnan(e)]
-    print(f"wells {len(rows)}, median time {statistics.median(times):.2f} s, total "
-          f"{sum(times):.1f} s, max |err| {max(errs):.2f} %, within 5 % "
-          f"{sum(e <= 5 for e in errs)}/{len(errs)}, not_converged "
-          f"{sum('not_converged' in r['warnings'] for _, r, _, _ in rows)}")
+            cells, msgs = [], []
+            for n in names:          # interleaved: the machine's load hits all alike
+                r = hybrid_row(case, VARIANTS[n])
+                if not r["time_domain"]:
+                    break
+                err = 100 * (r["gain"] - g) / g if g else float("nan")
+                rows[n].append((short, r, g, err))
+                cells.append(f"{r['gain']:.2f} | {err:+.2f} | {r['time']:.2f} | "
+                             f"{' '.join(r['warnings']) or '-'}")
+                msgs += [f"{n}: {m}" for m in r["messages"]]
+            else:
+                print(f"| {short} | {g} | " + " | ".join(cells) + " |", flush=True)
+                for m in msgs:
+                    print(f"|   {m}")
+    for n in names:
+        times = [r["time"] for _, r, _, _ in rows[n]]
+        errs = [abs(e) for *_, e in rows[n] if not math.isnan(e)]
+        print(f"{n}: wells {len(times)}, median time {statistics.median(times):.2f} s, total "
+              f"{sum(times):.1f} s, max |err| {max(errs):.2f} %, within 5 % "
+              f"{sum(e <= 5 for e in errs)}/{len(errs)}, not_converged "
+              f"{sum('not_converged' in r['warnings'] for _, r, _, _ in rows[n])}")
 
 
 def main(argv=None):
@@ -129,6 +144,7 @@ def main(argv=None):
     w = sub.add_parser("wells")
     w.add_argument("--only", default="")
     w.add_argument("--skip", nargs="*", default=["holdout-11"])
+    w.add_argument("--variants", default="periodic,default")
     args = ap.parse_args(argv)
     if args.what == "wells":
         wells_main(args)

@@ -349,7 +349,10 @@ def friction(ctx: AotContext) -> AotFriction:
     warnings = []
     if not r.converged:
         warnings.append(limit_warning("time_domain_not_periodic", model=ctx.kind,
-                                      windows=r.periods - 1, change=r.change))
+                                      windows=r.periods - (0 if getattr(
+                                          r, "block_means", False) else 1), change=r.change,
+                                      basis="its last 20-window means"
+                                      if getattr(r, "block_means", False) else "its last window"))
     u_e = 0.5 * (r.envelope[1:] + r.envelope[:-1])
     diagnostics = {**({} if h is None else h.diagnostics), "time_domain": True,
                    "reasons": tuple(why),

@@ -46,6 +46,8 @@ __all__ = ["STATIONARY_BLOCK", "ReducedOptions", "SettledResponse", "run_reduced
 
 #: Windows per block of the stationarity test (:class:`_Blocks`).
 STATIONARY_BLOCK = 20
+#: The block test starts once the per-window change is at most this times tol.
+STATIONARY_ONSET = 30.0
 #: The total friction's change from block to block must be at most this times tol.
 STATIONARY_DRIFT_FRACTION = 0.2
 
@@ -54,9 +56,12 @@ STATIONARY_DRIFT_FRACTION = 0.2
 class SettledResponse(PeriodicResponse):
     """:class:`~aotdrag.dynamics.periodic.PeriodicResponse` of the hybrid's drivers;
     ``stationary``: the run stopped on the block test (:class:`_Blocks`), its statistics
-    the means over the last block, not one window's."""
+    the means over the last block, not one window's; ``block_means``: the statistics are
+    the last block's means (stationary, or neither periodic nor steady by the last
+    window)."""
 
     stationary: bool = False
+    block_means: bool = False
 
 
 class _Blocks:
@@ -102,7 +107,8 @@ class _Blocks:
         return self.change <= self.tol
 
 
-def _response(problem, stats, work, periods, converged, change, u, v, stationary=False):
+def _response(problem, stats, work, periods, converged, change, u, v, stationary=False,
+              block_means=None):
     """The :class:`SettledResponse` of per-node statistics ``stats`` = (envelope, mean u,
     mean fsum per step, velocity amplitude) (m, m, kernel units, m/s)."""
     env, mean_u, fmean, vamp = stats
@@ -112,7 +118,8 @@ def _response(problem, stats, work, periods, converged, change, u, v, stationary
         mean_friction=fmean * m / dt / trib, mean_tension_change=problem.ke * np.diff(mean_u),
         excitation_work=float(work[0]), friction_work=float(work[1]),
         viscous_work=float(work[2]), periods=periods, converged=converged, change=change,
-        n_steps=periods * problem.steps, u=u, v=v, stationary=stationary)
+        n_steps=periods * problem.steps, u=u, v=v, stationary=stationary,
+        block_means=stationary if block_means is None else block_means)
 
 
 def _window(st, M):
@@ -146,9 +153,10 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
     change = float("nan")
     p = 0
     converged = False
+    started = False      # the block test (and the kernel's friction sums) from the onset
     while p < max_windows:
         st = window_statistics(nn)
-        work = problem.advance(True, state, p * T, M, st)
+        work = problem.advance(started, state, p * T, M, st)
         p += 1
         env, mean = 0.5 * (st[1] - st[0]), st[2] / M
         if env_prev is not None:
@@ -158,10 +166,19 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
             if p >= min_windows and change <= tol:
                 converged = True
                 break
-        if blocks.add(st, M, problem.nodes.m) and p >= min_windows:
+        if started and blocks.add(st, M, problem.nodes.m) and p >= min_windows:
             return _response(problem, blocks.prev, _work(problem, st, work), p, True,
                              blocks.change, u, v, stationary=True)
+        # the friction sums cost the kernel about half again: only where the per-window
+        # change has come within STATIONARY_ONSET of tol (nearbit-03's ripple: 5-10 tol)
+        started = started or change <= STATIONARY_ONSET * tol
         env_prev, mean_prev = env, mean
+    if not converged and blocks.prev is not None:
+        # not periodic, nor steady to tol: the last block's means are a steadier sample of
+        # the motion than its last window (multi-02: the last windows' gains of three
+        # passes 1.5 % apart)
+        return _response(problem, blocks.prev, _work(problem, st, work), p, False, change,
+                         u, v, block_means=True)
     st = window_statistics(nn)     # the statistics window, as the dynamics' driver
     work = problem.advance(True, state, p * T, M, st)
     p += 1
