@@ -12,7 +12,11 @@ column of the second round's tables: the reference is deterministic and costs up
 14 min a well, so it is read, not re-run). ``--only`` keeps the wells with one of those
 tags. Run it with ``PYTHONPATH`` at another checkout's ``src`` for a before/after.
 
-``sweep``: see :func:`sweep_main` (the broomstick, limits and order checks).
+``--variants periodic,default`` (the default) runs each well with the dynamics' own
+driver (``driver: periodic``, the third round's on these wells) and with the default
+driver, interleaved per well, so that the machine's load hits both alike. The sweeps'
+timings (``aotdrag broomstick`` / ``aotdrag limits`` on the two laterals) are CLI runs,
+benchmarks/README.md, "The hybrid in sweeps".
 """
 
 from __future__ import annotations
