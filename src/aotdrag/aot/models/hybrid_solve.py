@@ -154,6 +154,7 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
     p = 0
     converged = False
     started = False      # the block test (and the kernel's friction sums) from the onset
+    best, best_at = float("inf"), 0
     while p < max_windows:
         st = window_statistics(nn)
         work = problem.advance(started, state, p * T, M, st)
@@ -170,8 +171,12 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
             return _response(problem, blocks.prev, _work(problem, st, work), p, True,
                              blocks.change, u, v, stationary=True)
         # the friction sums cost the kernel about half again: only where the per-window
-        # change has come within STATIONARY_ONSET of tol (nearbit-03's ripple: 5-10 tol)
-        started = started or change <= STATIONARY_ONSET * tol
+        # change has stalled (no new low in a block's windows) within STATIONARY_ONSET of
+        # tol (nearbit-03's ripple: 5-10 tol); a run on its way to periodic keeps the
+        # dynamics' driver's cost
+        if change < best:
+            best, best_at = change, p
+        started = started or (p - best_at >= block and best <= STATIONARY_ONSET * tol)
         env_prev, mean_prev = env, mean
     if not converged and blocks.prev is not None:
         # not periodic, nor steady to tol: the last block's means are a steadier sample of
