@@ -132,7 +132,7 @@ def test_the_limit_table_fills_every_text():
     assert set(table) == {"coupling_not_settled", "solve_not_converged", "static_peak",
                           "several_tools", "fallback", "time_domain_not_periodic", "at_rest"}
     values = {"model": "harmonic", "passes": 3, "tol": 1e-3, "tools": 2, "n": 1,
-              "windows": 2000, "change": 0.01}
+              "windows": 2000, "change": 0.01, "basis": "its last window"}
     for key, entry in table.items():
         assert entry["code"] in checks.CODES
         names = {f[1] for f in string.Formatter().parse(entry["text"]) if f[1]}
