@@ -333,3 +333,20 @@ def test_at_rest_every_coupling_pass_starts_from_rest():
         warm = hybrid.friction(dataclasses.replace(ctx, warm_start=other))
     assert cold.diagnostics["time_domain"] and warm.diagnostics["time_domain"]
     np.testing.assert_array_equal(cold.mu_axial, warm.mu_axial)
+
+
+def test_a_motion_that_does_not_repeat_answers_with_its_last_windows_means():
+    """Sliding under Eq. 1's static peak with a weak tool the motion is self-excited: not
+    periodic, nor steady to the block test. The answer is then the means of the last
+    NOT_PERIODIC_TAIL windows, and says so: bit depths 1e-6 m apart give the same gain
+    within 0.5 % (the last window alone moved it by 1.7 %: 69.7-70.9 kN)."""
+    from aotdrag.aot.models import hybrid_solve
+    case = _well(friction="{static: 0.33, dynamic: 0.28, v0: 0.03 m/s}", **AWAY)
+    gains = []
+    for eps in (0.0, 1e-6, 2e-6):
+        g, r = _gain(case.replace(operation={"bit_depth": case.operation.bit_depth - eps}))
+        gains.append(g)
+        texts = [w.message for w in r.warnings if w.code == "not_converged"]
+        assert any(f"means of its last {hybrid_solve.NOT_PERIODIC_TAIL} windows" in t
+                   for t in texts), texts
+    assert max(gains) - min(gains) < 5e-3 * np.mean(gains), gains

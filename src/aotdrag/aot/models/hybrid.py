@@ -412,8 +412,7 @@ def friction(ctx: AotContext) -> AotFriction:
         warnings.append(limit_warning("time_domain_not_periodic", model=ctx.kind,
                                       windows=r.periods - (0 if getattr(
                                           r, "block_means", False) else 1), change=r.change,
-                                      basis="its last 20-window means"
-                                      if getattr(r, "block_means", False) else "its last window"))
+                                      basis=_basis(r)))
     u_e = 0.5 * (r.envelope[1:] + r.envelope[:-1])
     diagnostics = {**({} if h is None else h.diagnostics), "time_domain": True,
                    "reasons": tuple(why),
@@ -430,6 +429,14 @@ def friction(ctx: AotContext) -> AotFriction:
                        HybridWarmStart(None if h is None else h.warm_start,
                                        np.asarray(grid.md, float), r.u.copy(), r.v.copy(),
                                        tuple(zones0), mu_t))
+
+
+def _basis(r) -> str:
+    """What a not-periodic time-domain answer is the statistics of (the warning's text)."""
+    n = getattr(r, "block_means", False)
+    if n is True:
+        return "its last 20-window means"
+    return f"the means of its last {int(n)} windows" if n else "its last window"
 
 
 def _same_place(warm: HybridWarmStart, ctx: AotContext, tools) -> bool:

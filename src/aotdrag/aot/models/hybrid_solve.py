@@ -51,6 +51,10 @@ __all__ = ["STATIONARY_BLOCK", "ReducedOptions", "SettledResponse", "run_reduced
 STATIONARY_BLOCK = 20
 #: The block test starts once the per-window change is at most this times tol.
 STATIONARY_ONSET = 30.0
+#: Windows at the end of a run that reached neither a periodic nor a steady state whose
+#: means are its answer (a self-excited stick-slip under Eq. 1's velocity weakening: the
+#: last window's gain moved by +-8 % with a 1e-9 m change of bit depth on a j-well variant).
+NOT_PERIODIC_TAIL = 200
 #: The total friction's change from block to block must be at most this times tol.
 STATIONARY_DRIFT_FRACTION = 0.2
 
@@ -59,12 +63,13 @@ STATIONARY_DRIFT_FRACTION = 0.2
 class SettledResponse(PeriodicResponse):
     """:class:`~aotdrag.dynamics.periodic.PeriodicResponse` of the hybrid's drivers;
     ``stationary``: the run stopped on the block test (:class:`_Blocks`), its statistics
-    the means over the last block, not one window's; ``block_means``: the statistics are
-    the last block's means (stationary, or neither periodic nor steady by the last
-    window)."""
+    the means over the last block, not one window's; ``block_means``: True where the
+    statistics are the last block's means (stationary), the number of windows averaged
+    where the run was neither periodic nor steady (the last ``tail`` windows' means), False
+    for one window's."""
 
     stationary: bool = False
-    block_means: bool = False
+    block_means: bool | int = False
 
 
 class _Blocks:
@@ -131,13 +136,16 @@ def _window(st, M):
 
 
 def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STATIONARY_BLOCK,
-                u_init=None, v_init=None) -> SettledResponse:
+                u_init=None, v_init=None, tail=None) -> SettledResponse:
     """The dynamics' driver (:func:`aotdrag.dynamics.periodic.run_periodic`: the per-window
     test on the envelope and the mean displacement, then one statistics window; the same
     windows and the same answer where it stops there) with the block test of
     :class:`_Blocks` as a second stop (``block`` windows per block; 0: none). A rotating
     string keeps :func:`~aotdrag.dynamics.periodic.run_periodic` itself (its test of the
-    mean friction's residue)."""
+    mean friction's residue). Where neither test passes in ``max_windows``, the answer is
+    the means over the last ``tail`` windows (None: :data:`NOT_PERIODIC_TAIL`; at most a
+    quarter of them), not one window's:
+    a steadier sample of a motion that does not repeat."""
     if problem.nodes.rotating or block <= 0:
         import warnings as _w
         with _w.catch_warnings():    # non-convergence is said on the result instead
@@ -158,10 +166,18 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
     converged = False
     started = False      # the block test (and the kernel's friction sums) from the onset
     best, best_at = float("inf"), 0
+    tail = NOT_PERIODIC_TAIL if tail is None else int(tail)
+    tail = max(min(tail, max_windows // 4), 0)
+    acc, n_acc = None, 0
     while p < max_windows:
         st = window_statistics(nn)
-        work = problem.advance(started, state, p * T, M, st)
+        in_tail = tail > 0 and p >= max_windows - tail
+        work = problem.advance(started or in_tail, state, p * T, M, st)
         p += 1
+        if in_tail:
+            row = _window(st, M)
+            acc = row if acc is None else tuple(a + b for a, b in zip(acc, row))
+            n_acc += 1
         env, mean = 0.5 * (st[1] - st[0]), st[2] / M
         if env_prev is not None:
             scale = max(float(np.max(env)), 1e-300)
@@ -181,12 +197,12 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
             best, best_at = change, p
         started = started or (p - best_at >= block and best <= STATIONARY_ONSET * tol)
         env_prev, mean_prev = env, mean
-    if not converged and blocks.prev is not None:
-        # not periodic, nor steady to tol: the last block's means are a steadier sample of
+    if not converged and n_acc > 0:
+        # not periodic, nor steady to tol: the last windows' means are a steadier sample of
         # the motion than its last window (multi-02: the last windows' gains of three
         # passes 1.5 % apart)
-        return _response(problem, blocks.prev, _work(problem, st, work), p, False, change,
-                         u, v, block_means=True)
+        return _response(problem, tuple(a / n_acc for a in acc), _work(problem, st, work), p,
+                         False, change, u, v, block_means=n_acc)
     st = window_statistics(nn)     # the statistics window, as the dynamics' driver
     work = problem.advance(True, state, p * T, M, st)
     p += 1
