@@ -350,3 +350,15 @@ def test_a_motion_that_does_not_repeat_answers_with_its_last_windows_means():
         assert any(f"means of its last {hybrid_solve.NOT_PERIODIC_TAIL} windows" in t
                    for t in texts), texts
     assert max(gains) - min(gains) < 5e-3 * np.mean(gains), gains
+
+
+def test_a_collapsed_harmonic_solve_goes_to_the_time_domain_only_without_rotation():
+    """The harmonic model falls back to the describing function where its H = 3 solve
+    collapses; rotating, one and three harmonics agree (within 3 %, test_aot_models), so
+    only a non-rotating fallback is a reason to solve in time."""
+    slide = _well().operation
+    rotating = dataclasses.replace(slide, mode="drill_rotating", rpm=60.0)
+    assert rotating.rotary_speed > 0
+    d = {"fallbacks": (0,), "tools": 1, "converged": True}
+    assert hybrid.needs_time_domain(d, slide) == ["fallback"]
+    assert hybrid.needs_time_domain(d, rotating) == []

@@ -129,7 +129,8 @@ class HybridSettings:
 @dataclass(frozen=True, eq=False)
 class HybridWarmStart:
     """``harmonic``: the harmonic model's warm start; ``md`` (m), ``u`` (m), ``v`` (m/s):
-    the last time-domain state (nodes of its grid), or None."""
+    the last time-domain state (nodes of its grid), or None; ``reasons``: why that pass
+    solved in time (the next pass on the same mesh reports them)."""
 
     harmonic: object = None
     md: np.ndarray | None = None
@@ -137,6 +138,7 @@ class HybridWarmStart:
     v: np.ndarray | None = None
     zones: tuple = ()
     mu_tangential: np.ndarray | None = None
+    reasons: tuple = ()
 
 
 def bit_resonance_ratio(mesh, tools) -> float:
@@ -195,7 +197,10 @@ def needs_time_domain(diagnostics, op) -> list[str]:
         why.append("static_peak")
     if diagnostics.get("tools", 1) > 1:
         why.append("several_tools")
-    if diagnostics.get("fallbacks"):
+    # rotating, one harmonic and three agree (tests/test_aot_models.py, within 3 %): the
+    # describing function the harmonic model falls back to stands (the issue's broomstick:
+    # the time domain there gave the same torque and hookload at 3x the time)
+    if diagnostics.get("fallbacks") and not op.rotary_speed > 0:
         why.append("fallback")
     if not diagnostics.get("converged", True):
         why.append("not_converged")
@@ -372,6 +377,8 @@ def friction(ctx: AotContext) -> AotFriction:
     # a previous pass's start (this mesh, these tools); a neighbour's (another bit depth,
     # a sweep) only starts the time domain: its zones and torque coefficient are not here's
     warm_td = warm is not None and warm.u is not None and _same_place(warm, ctx, tools)
+    if warm_td and warm.reasons:     # the pass that chose the time domain said why
+        why = list(warm.reasons)
     # without rotation the harmonic solve gives nothing the time domain needs when that is
     # certain and starts from rest (with rotation it gives the torque's coefficient)
     skip = s.time_domain != "never" and (warm_td or (
@@ -389,6 +396,12 @@ def friction(ctx: AotContext) -> AotFriction:
         h = harmonic.friction(h_ctx)
         why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
         use = s.time_domain == "always" or (s.time_domain == "auto" and bool(why))
+        # a cold predictor pass (another eta than the answer's) that collapsed or did not
+        # converge says nothing of the answer's pass: that pass decides (the issue's
+        # broomstick: predictor collapses sent whole points to the time domain, 3x the
+        # time for answers within 0.2 kN of the harmonic model's)
+        if use and s.time_domain == "auto" and h.diagnostics.get("predictor")                 and set(why) <= {"fallback", "not_converged"}:
+            use = False
         if not use:
             return dataclasses.replace(h, warm_start=HybridWarmStart(h.warm_start),
                                        diagnostics=MappingProxyType(
@@ -428,7 +441,7 @@ def friction(ctx: AotContext) -> AotFriction:
                        MappingProxyType(diagnostics),
                        HybridWarmStart(None if h is None else h.warm_start,
                                        np.asarray(grid.md, float), r.u.copy(), r.v.copy(),
-                                       tuple(zones0), mu_t))
+                                       tuple(zones0), mu_t, tuple(why)))
 
 
 def _basis(r) -> str:
