@@ -58,6 +58,7 @@ the dynamic stiffness k_hook - M_b omega^2 of the top node.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -75,6 +76,7 @@ __all__ = [
     "hook_stiffness",
     "line_stiffness",
     "mud_viscosity",
+    "on_grid",
     "reaches_top",
     "recommended",
     "stokes_layer",
@@ -273,6 +275,21 @@ def grid_damping(damping: Damping | None, mesh, grid_md, omega,
                             max(damping.fluid_density, 1.0), omega)
     f_min = np.full(mid.size, damping.joint_force / damping.joint_spacing)
     return GridDamping(c, f_min, damping.top_spring(block_weight))
+
+
+def on_grid(damping: Damping | None, mesh, grid, omega, block_weight=0.0):
+    """``(grid, c_visc, hook)``: an axial grid (``md`` m, ``contact_force`` N per node)
+    with the damping of :func:`grid_damping` at ``omega`` (rad/s) applied as the time
+    domain takes it: the contact force raised to the tool joints' minimum load, the mud's
+    viscous damping per element (N s/m per m; None where it is zero everywhere) and the
+    hook's spring-mass top (D2; None: none). Without damping the grid as it is, None,
+    None."""
+    extra = grid_damping(damping, mesh, grid.md, omega, block_weight)
+    if extra is None:
+        return grid, None, None
+    grid = dataclasses.replace(grid, contact_force=np.maximum(grid.contact_force,
+                                                              extra.f_min))
+    return grid, (extra.c if np.any(extra.c > 0) else None), extra.top
 
 
 #: Relative change of the gain with :func:`recommended` damping beyond which an optimum

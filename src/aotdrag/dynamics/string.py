@@ -458,18 +458,13 @@ def simulate(mesh, contact_force, op, tools=None, top="fixed", bottom=None,
                       if rotating else None)
     speed = float(op.axial_speed)
     n = len(grid.h)
-    extra = None
-    if excited:
-        from .damping import grid_damping
-        extra = grid_damping(damping, mesh, grid.md, min(a.omega for a, _ in excited),
-                             getattr(op, "block_weight", 0.0) or 0.0)
     c_visc = hook = None
-    if extra is not None:
-        grid = dataclasses.replace(grid, contact_force=np.maximum(grid.contact_force,
-                                                                  extra.f_min))
-        c_visc = extra.c if np.any(extra.c > 0) else None
-        if extra.top is not None and top == "fixed":
-            top, hook = "hook", extra.top
+    if excited:
+        from .damping import on_grid
+        grid, c_visc, spring = on_grid(damping, mesh, grid, min(a.omega for a, _ in excited),
+                                       getattr(op, "block_weight", 0.0) or 0.0)
+        if spring is not None and top == "fixed":
+            top, hook = "hook", spring
     common = {"h": grid.h, "element_length": element_length, "top": top, "bottom": bottom,
                   "axial_speed": speed, "added_mass": added_mass, "threshold": threshold,
                   "contact_force": grid.contact_force, "mu_reference": grid.mu_ref,

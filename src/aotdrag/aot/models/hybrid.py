@@ -275,16 +275,10 @@ def time_domain_bar(mesh, op, grid, damping, omega):
     coefficient change is then measured over, as the dynamics measure it), and the hook's
     spring-mass top (D2; top ``"hook"``, else held). Without damping the grid is returned
     as it is."""
-    from ...dynamics.damping import grid_damping
+    from ...dynamics.damping import on_grid
     from ...dynamics.periodic import Bar
-    extra = grid_damping(damping, mesh, grid.md, float(np.min(omega)),
-                         getattr(op, "block_weight", 0.0) or 0.0)
-    c_visc = hook = None
-    if extra is not None:
-        grid = dataclasses.replace(grid, contact_force=np.maximum(grid.contact_force,
-                                                                  extra.f_min))
-        c_visc = extra.c if np.any(extra.c > 0) else None
-        hook = extra.top
+    grid, c_visc, hook = on_grid(damping, mesh, grid, float(np.min(omega)),
+                                 getattr(op, "block_weight", 0.0) or 0.0)
     return grid, Bar(grid.h, grid.ea, grid.mass, grid.contact_force, grid.mu_s, grid.mu_d,
                      grid.v0, "fixed" if hook is None else "hook", "free", c_visc, hook)
 
