@@ -41,6 +41,8 @@ import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from . import model
 from .errors import InputError
 from .sweep_reduced import AOT_SWEEPS, REDUCTION, curves, reduced_sweep
@@ -77,9 +79,11 @@ RETRY_COLD = frozenset({"not_converged", "aot_model_fallback"})
 #: Warm starts a curve of the reduced sweep keeps: all its solves (a refinement's depth
 #: starts from the nearest solve above it, however old).
 REDUCED_STARTS = 100_000
-#: Bit depths whose mesh the reduced sweep keeps (its rounds come back to a depth: the
-#: surplus of a solve, the points between; ~1.4 MB a mesh of 6,500 elements).
-REDUCED_MESHES = 48
+#: Bytes of meshes the reduced sweep keeps (its rounds come back to every depth: the
+#: first solves, the surpluses, the refinements, the points between, each round in depth
+#: order; 1.6 MB a mesh of 6,600 elements, so a 6.5 km curve at 1 m elements, 206 depths,
+#: is meshed once instead of 2.5 times: benchmarks/README.md, "Meshes kept").
+REDUCED_MESH_BYTES = 512 * 2**20
 #: Chunks per worker: more chunks balance the load and refresh the progress more often;
 #: fewer keep more neighbours together for continuation.
 CHUNKS_PER_WORKER = 2
@@ -143,6 +147,8 @@ class Continuation:
 
     #: Bit depths whose mesh is kept (the sweep moves in depth: the last few suffice).
     MESHES = 4
+    #: ... and at most this many bytes of them (0: no bound but :attr:`MESHES`).
+    MESH_BYTES = 0
     #: Warm starts kept per mode and friction factor (the latest: in neighbour order the
     #: nearest; a root finder's bracket stays within them).
     STARTS = 16
@@ -153,11 +159,12 @@ class Continuation:
         if starts is not None:          # warm starts kept per mode and factor
             self.STARTS = int(starts)
         if meshes is not None:          # the cache is the other's: so is its size
-            self.MESHES = meshes.MESHES
+            self.MESHES, self.MESH_BYTES = meshes.MESHES, meshes.MESH_BYTES
         self.warm = bool(warm) and _takes_warm_start()
         self._cases: dict = {} if meshes is None else meshes._cases
         self._starts: dict = {}    # (factor, mode) -> [(bit_depth, wob, warm_start)]
         self._meshes: dict = {} if meshes is None else meshes._meshes   # depth -> {ff: mesh}
+        self._mesh_bytes: dict = {} if meshes is None else meshes._mesh_bytes   # depth -> B
         self.runs = 0
 
     def mesh_at(self, bit_depth: float, friction_factor=None):
@@ -169,9 +176,16 @@ class Continuation:
             float(friction_factor)
         per = self._meshes.get(key)
         if per is None:
-            while len(self._meshes) >= self.MESHES:
-                self._meshes.pop(next(iter(self._meshes)))
-            per = self._meshes[key] = {None: model.mesh_of(self.case, float(bit_depth))}
+            mesh = model.mesh_of(self.case, float(bit_depth))
+            size = _nbytes(mesh)
+            while self._meshes and (len(self._meshes) >= self.MESHES or (
+                    self.MESH_BYTES and sum(self._mesh_bytes.values()) + size
+                    > self.MESH_BYTES)):
+                old = next(iter(self._meshes))
+                self._meshes.pop(old)
+                self._mesh_bytes.pop(old, None)
+            per = self._meshes[key] = {None: mesh}
+            self._mesh_bytes[key] = size
         m = per.get(ff)
         if m is None:
             m = per[ff] = model.with_friction_factor(per[None], ff)
@@ -244,6 +258,11 @@ class Continuation:
             if len(kept) > self.STARTS:     # each holds arrays of the mesh's size
                 del kept[0]
         return res
+
+
+def _nbytes(mesh) -> int:
+    """The bytes of a mesh's arrays (what a mesh cache holds)."""
+    return int(sum(v.nbytes for v in vars(mesh).values() if isinstance(v, np.ndarray)))
 
 
 def point_summary(result, point: SweepPoint | None = None) -> dict:
@@ -418,7 +437,7 @@ def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=
     def continuation(shared):
         cont = Continuation(case, warm=warm, meshes=shared, starts=REDUCED_STARTS)
         if shared is None:
-            cont.MESHES = REDUCED_MESHES
+            cont.MESHES, cont.MESH_BYTES = 1 << 30, REDUCED_MESH_BYTES
         return cont
     return reduced_sweep(case, points, continuation,
                          reduction=reduction, reduce=reduce, progress=progress)
