@@ -321,6 +321,15 @@ class AxialProblem:
                    top=top, bottom=bottom, window=window, dt=dtv, steps=steps, v_rot=vr,
                    damping=c_visc, k_top=k_top)
 
+    def kernel_arguments(self) -> tuple:
+        """What :func:`~aotdrag.dynamics.axial.advance_period` reads of the problem, as
+        the compiled window loops of :mod:`aotdrag.dynamics.windows` take it: (mode,
+        nodes, ke, tools, rop, vreg, dt, steps, ktop)."""
+        nf = self.nodes
+        return (int(nf.mode), nf.kernel, self.ke,
+                (self.tool_nodes, self.force, self.omega, self.phase), float(self.speed),
+                float(nf.vreg), float(self.dt), int(self.steps), float(self.k_top))
+
     def advance(self, full, state, t0, nsteps, stats) -> float:
         """``nsteps`` kernel steps from time ``t0`` (s) on ``state = (u, v)``, updating
         ``stats``; returns the excitation work (J)."""

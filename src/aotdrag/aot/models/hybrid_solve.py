@@ -43,6 +43,7 @@ import numpy as np
 from scipy.linalg import cho_solve_banded, cholesky_banded
 
 from ...dynamics.periodic import PeriodicOptions, PeriodicResponse, run_periodic, window_statistics
+from ...dynamics.windows import block_add, reduced_windows, settled_windows
 
 __all__ = ["STATIONARY_BLOCK", "ReducedOptions", "SettledResponse", "run_reduced", "run_settled",
            "static_mean"]
@@ -82,14 +83,35 @@ class _Blocks:
     this stops the run on what the T&D reads, as :func:`run_reduced` does; the mean
     displacement, which the T&D does not read, need not settle (at rest the stuck string
     creeps). Where the motion becomes periodic the per-window test stops it first or
-    within a block."""
+    within a block.
 
-    def __init__(self, size, tol):
+    The state lives in the arrays of the compiled window loops (:mod:`aotdrag.dynamics.
+    windows`), which run this test inside their loop: ``blocks`` (2, 4, n+1) the running
+    sums and the last block's means, ``info`` (windows summed, a last block exists, the
+    last change, the last block's total friction)."""
+
+    def __init__(self, size, tol, nn=None):
         self.size, self.tol = int(size), float(tol)
-        self.prev = None
-        self.acc = None
-        self.n = 0
-        self.change = float("inf")
+        self.blocks = self.info = None
+        if nn is not None:
+            self._allocate(nn)
+
+    def _allocate(self, nn):
+        self.blocks, self.info = np.zeros((2, 4, nn)), np.zeros(4)
+        self.info[2] = np.inf
+
+    @property
+    def prev(self):
+        """The last block's means (envelope, mean u, mean fsum per step, velocity
+        amplitude) per node; None before a block ended."""
+        if self.info is None or not self.info[1]:
+            return None
+        return tuple(self.blocks[1].copy())
+
+    @property
+    def change(self) -> float:
+        """The last block-to-block change (inf before two blocks ended)."""
+        return float("inf") if self.info is None else float(self.info[2])
 
     def add(self, st, M, m):
         """Add a window's statistics (``window_statistics`` layout, M steps, node masses
@@ -97,22 +119,13 @@ class _Blocks:
         block's."""
         if self.size <= 0:
             return False
-        row = _window(st, M)
-        self.acc = row if self.acc is None else tuple(a + b for a, b in zip(self.acc, row))
-        self.n += 1
-        if self.n < self.size:
-            return False
-        mean = tuple(a / self.n for a in self.acc)
-        self.acc, self.n = None, 0
-        prev, self.prev = self.prev, mean
-        if prev is None:
-            return False
-        total, total_prev = float(np.sum(mean[2] * m)), float(np.sum(prev[2] * m))
-        self.change = max(float(np.max(np.abs(mean[0] - prev[0])))
-                          / max(float(np.max(mean[0])), 1e-300),
-                          abs(total - total_prev) / max(abs(total), 1e-300)
-                          / STATIONARY_DRIFT_FRACTION)
-        return self.change <= self.tol
+        if self.blocks is None:
+            self._allocate(len(m))
+        m = np.ascontiguousarray(m, dtype=float)
+        return bool(block_add(tuple(np.ascontiguousarray(a, dtype=float) for a in st[:8]),
+                              int(M), m,
+                              self.size, self.tol, float(STATIONARY_DRIFT_FRACTION),
+                              self.blocks, self.info, np.empty(len(m))))
 
 
 def _response(problem, stats, work, periods, converged, change, u, v, stationary=False,
@@ -154,60 +167,46 @@ def run_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *, block=STA
                              u_init=u_init, v_init=v_init, name="hybrid")
         return SettledResponse(**{f: getattr(r, f) for f in r.__dataclass_fields__})
     nn = problem.n + 1
-    free = np.asarray(problem.free, float)
-    u = np.zeros(nn) if u_init is None else np.array(u_init, dtype=float) * free
-    v = np.zeros(nn) if v_init is None else np.array(v_init, dtype=float) * free
+    u, v = _initial(problem, u_init, v_init)
     state = (u, v)
-    M, T = problem.steps, problem.window
-    blocks = _Blocks(block, tol)
-    env_prev = mean_prev = None
-    change = float("nan")
-    p = 0
-    converged = False
-    started = False      # the block test (and the kernel's friction sums) from the onset
-    best, best_at = float("inf"), 0
+    M = problem.steps
     tail = NOT_PERIODIC_TAIL if tail is None else int(tail)
     tail = max(min(tail, max_windows // 4), 0)
-    acc, n_acc = None, 0
-    while p < max_windows:
-        st = window_statistics(nn)
-        in_tail = tail > 0 and p >= max_windows - tail
-        work = problem.advance(started or in_tail, state, p * T, M, st)
-        p += 1
-        if in_tail:
-            row = _window(st, M)
-            acc = row if acc is None else tuple(a + b for a, b in zip(acc, row))
-            n_acc += 1
-        env, mean = 0.5 * (st[1] - st[0]), st[2] / M
-        if env_prev is not None:
-            scale = max(float(np.max(env)), 1e-300)
-            change = max(float(np.max(np.abs(env - env_prev))),
-                         float(np.max(np.abs(mean - mean_prev)))) / scale
-            if p >= min_windows and change <= tol:
-                converged = True
-                break
-        if started and blocks.add(st, M, problem.nodes.m) and p >= min_windows:
-            return _response(problem, blocks.prev, _work(problem, st, work), p, True,
-                             blocks.change, u, v, stationary=True)
-        # the friction sums cost the kernel about half again: only where the per-window
-        # change has stalled (no new low in a block's windows) within STATIONARY_ONSET of
-        # tol (nearbit-03's ripple: 5-10 tol); a run on its way to periodic keeps the
-        # dynamics' driver's cost
-        if change < best:
-            best, best_at = change, p
-        started = started or (p - best_at >= block and best <= STATIONARY_ONSET * tol)
-        env_prev, mean_prev = env, mean
+    # the windows and their tests in one compiled loop (dynamics.windows: the Python loop's
+    # arithmetic, bit for bit), which stops at the window where a test first passes
+    st = window_statistics(nn)
+    blocks = _Blocks(block, tol, nn)
+    tails, tail_info = np.zeros((4, nn)), np.zeros(1)
+    how, p, change, work = settled_windows(
+        problem.kernel_arguments(), state, st, problem.nodes.m, float(problem.window),
+        float(tol), (int(min_windows), int(max_windows), tail), int(block),
+        float(STATIONARY_DRIFT_FRACTION), float(STATIONARY_ONSET), blocks.blocks,
+        blocks.info, tails, tail_info)
+    if how == 2:
+        return _response(problem, blocks.prev, _work(problem, st, work), p, True,
+                         blocks.change, u, v, stationary=True)
+    converged = how == 1
+    n_acc = int(tail_info[0])
     if not converged and n_acc > 0:
         # not periodic, nor steady to tol: the last windows' means are a steadier sample of
         # the motion than its last window (multi-02: the last windows' gains of three
         # passes 1.5 % apart)
-        return _response(problem, tuple(a / n_acc for a in acc), _work(problem, st, work), p,
-                         False, change, u, v, block_means=n_acc)
+        return _response(problem, tuple(a / n_acc for a in tails), _work(problem, st, work),
+                         p, False, change, u, v, block_means=n_acc)
     st = window_statistics(nn)     # the statistics window, as the dynamics' driver
-    work = problem.advance(True, state, p * T, M, st)
+    work = problem.advance(True, state, p * problem.window, M, st)
     p += 1
     return _response(problem, _window(st, M), _work(problem, st, work), p, converged, change,
                      u, v)
+
+
+def _initial(problem, u_init, v_init):
+    """The start (u, v) per node: zeros, or the ones given, held at the fixed nodes."""
+    nn = problem.n + 1
+    free = np.asarray(problem.free, float)
+    u = np.zeros(nn) if u_init is None else np.array(u_init, dtype=float) * free
+    v = np.zeros(nn) if v_init is None else np.array(v_init, dtype=float) * free
+    return u, v
 
 
 def _work(problem, st, excitation):
@@ -285,54 +284,49 @@ def run_reduced(problem, options: ReducedOptions = ReducedOptions(), *, u_init=N
     relative changes of the last window)."""
     nn = problem.n + 1
     free = np.asarray(problem.free, float)
-    u = np.zeros(nn) if u_init is None else np.array(u_init, dtype=float) * free
-    v = np.zeros(nn) if v_init is None else np.array(v_init, dtype=float) * free
+    u, v = _initial(problem, u_init, v_init)
     state = (u, v)
-    M, T, dt = problem.steps, problem.window, problem.dt
+    M, T, dt = problem.steps, float(problem.window), problem.dt
     m = problem.nodes.m
     factor = _stiffness(problem) if options.projection_windows > 0 else None
-    env_prev = None
     last_projection = 0 if factor is None else \
         options.projection_start + options.projection_windows - 1
-    totals = []
+    first = options.projection_start
+    end = first + options.projection_windows
+    p_max = max(options.max_windows, 1)
+    # the windows and their tests run compiled (dynamics.windows: the Python loop's
+    # arithmetic, bit for bit) up to the next projected window, which runs alone and is
+    # projected here; each call returns at the window where a test first passes
+    kernel = problem.kernel_arguments()
+    st = window_statistics(nn)
+    prev, totals = np.zeros((2, nn)), np.zeros(p_max)
+    blocks = _Blocks(options.block, options.tol, nn)
+    drift = (float(options.tol), int(options.drift_windows), float(options.drift_fraction),
+             float(STATIONARY_DRIFT_FRACTION))
+    tests = (int(max(options.min_windows, last_projection + 2)), int(options.block),
+             int(last_projection), int(options.min_windows))
     change = float("nan")
-    converged = False
-    blocks = _Blocks(options.block, options.tol)
-    stationary = False
-    p = 0
-    while p < max(options.max_windows, 1):
-        st = window_statistics(nn)
-        u_start = u.copy()
-        work = problem.advance(True, state, p * T, M, st)
-        p += 1
-        env = 0.5 * (st[1] - st[0])
-        force = st[5] * m / (dt * M)                    # window-mean relative friction, N
-        totals.append(float(np.sum(force)))
-        projecting = factor is not None and options.projection_start <= p \
-            < options.projection_start + options.projection_windows and p < options.max_windows
-        if env_prev is not None:
-            scale = max(float(np.max(env)), 1e-300)
-            change = float(np.max(np.abs(env - env_prev))) / scale
-            k = options.drift_windows
-            if len(totals) > k:
-                drift = abs(totals[-1] - totals[-1 - k]) / max(abs(totals[-1]), 1e-300)
-                change = max(change, drift / options.drift_fraction)
-            else:
-                change = max(change, 2 * options.tol)
-            if p >= max(options.min_windows, last_projection + 2) and change <= options.tol:
-                converged = True
-                break
-        if p > last_projection and blocks.add(st, M, m) and p >= options.min_windows:
-            converged = stationary = True
+    how, p = 0, 0
+    while p < p_max:
+        # window p + 1 is projected when first <= p + 1 < end and p + 1 < max_windows
+        projecting = factor is not None and first <= p + 1 < end and p + 1 < options.max_windows
+        stop = p + 1 if projecting else \
+            (min(p_max, first - 1) if factor is not None and p + 1 < first else p_max)
+        u_start = u.copy() if projecting else None
+        how, p, change, work = reduced_windows(kernel, state, st, m, T, p, stop, change, prev,
+                                               totals, drift, tests, blocks.blocks,
+                                               blocks.info)
+        if how:
             break
         if projecting:
+            force = st[5] * m / (dt * M)                # window-mean relative friction, N
             creep = (u - u_start) / T        # the window-mean velocity
             # the mean of u^n, the displacements the forces were computed from
             mean_u = st[2] / M - (u - u_start) / M
             u += (static_mean(problem, force, factor) - mean_u) * free
             v -= creep * free
-        env_prev = env
+    stationary = how == 2
     # the statistics of the last window run (kept in st), or the last block's means
     return _response(problem, blocks.prev if stationary else _window(st, M),
-                     _work(problem, st, work), p, converged,
+                     _work(problem, st, work), p, how > 0,
                      blocks.change if stationary else change, u, v, stationary)
