@@ -117,7 +117,7 @@ def _python_settled(problem, tol=1e-3, min_windows=2, max_windows=2000, *,
                         change, u, v), changes
 
 
-def _python_reduced(problem, options=hs.ReducedOptions(), *, u_init=None, v_init=None):
+def _python_reduced(problem, options, *, u_init=None, v_init=None):
     nn = problem.n + 1
     free = np.asarray(problem.free, float)
     u = np.zeros(nn) if u_init is None else np.array(u_init, dtype=float) * free
@@ -295,6 +295,14 @@ def test_the_cases_reach_each_way_of_stopping(problems):
         u0, v0 = _start(problems[name], seed)
         reduced.add(way(_python_reduced(problems[name], options, u_init=u0, v_init=v0)))
     assert settled == reduced == {"stationary", "periodic", "cap"}
+
+
+def test_the_window_loops_key_their_cache_on_the_kernels_source():
+    """The compiled loops carry axial.py's digest in their closure, which numba's cache
+    keys them on: an edit of the kernel they compile in recompiles them."""
+    for f in (windows.reduced_windows, windows.settled_windows):
+        cells = [c.cell_contents for c in f.py_func.__closure__]
+        assert windows._axial_stamp() in cells and windows._axial_stamp() > 0
 
 
 def test_a_batch_stops_at_the_first_window_that_passes(problems):

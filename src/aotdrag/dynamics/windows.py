@@ -34,9 +34,13 @@ Layout of the per-driver arrays (float64, allocated once per run by the caller):
 
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
+
 import numpy as np
 from numba import njit
 
+from . import axial
 from .axial import advance_period
 
 __all__ = ["block_add", "pairwise_sum", "reduced_windows", "settled_windows"]
@@ -126,8 +130,9 @@ def pairwise_sum(a):
 
 @njit(inline="always", error_model="numpy", fastmath=False)
 def _pymax(a, b):
-    """Python's ``max(a, b)``."""
-    return b if b > a else a
+    """Python's ``max(a, b)``, written out: numba's ``max`` need not keep its choice
+    between equal values (0.0 and -0.0) or NaN."""
+    return b if b > a else a  # noqa: FURB136
 
 
 @njit(inline="always", error_model="numpy", fastmath=False)
@@ -138,7 +143,7 @@ def _npmax(x):
         xi = x[i]
         if np.isnan(xi):
             return xi
-        if xi > r:
+        if xi > r:  # noqa: PLR1730 (numpy's choice, as _pymax)
             r = xi
     return r
 
@@ -151,7 +156,7 @@ def _max_change(a, b):
         d = abs(a[i] - b[i])
         if np.isnan(d):
             return d
-        if d > r:
+        if d > r:  # noqa: PLR1730 (numpy's choice, as _pymax)
             r = d
     return r
 
@@ -234,122 +239,145 @@ def block_add(stats, steps, m, size, tol, drift_fraction, blocks, info, scratch)
     return _block_add(stats, steps, m, size, tol, drift_fraction, blocks, info, scratch)
 
 
-@njit(cache=True, error_model="numpy", fastmath=False)
-def reduced_windows(kernel, state, stats, m, window, p, stop, change, prev, totals, drift,
-                    tests, blocks, block_info):
-    """Windows ``p`` (windows run so far) to ``stop`` (exclusive, 0-based) of
-    ``hybrid_solve.run_reduced``, each with full statistics, until a stop test passes.
-
-    kernel : :meth:`aotdrag.dynamics.periodic.AxialProblem.kernel_arguments` (mode, nodes,
-        ke, tools, rop, vreg, dt, steps, ktop).
-    state : (u, v), updated.   stats : the last window's statistics on return.
-    m : node masses (kg).   window : its length (s).   change : the last relative change
-        (NaN before the second window).
-    prev : (2, n+1), row 0 the previous window's envelope (read from the second window).
-    totals : total window-mean relative friction (N) of every window, filled at [p:].
-    drift : (tol, drift_windows, drift_fraction, the block test's drift fraction).
-    tests : (first window of the per-window test, block size, last projected window,
-        min_windows).
-    blocks, block_info : the block test's state (module docstring).
-
-    Returns (how: 0 none passed, 1 the per-window test, 2 the block test; windows run;
-    the last change; the last window's excitation work, J).
-    """
-    mode, nodes, ke, tools, rop, vreg, dt, steps, ktop = kernel
-    tol, k, fraction, block_fraction = drift
-    first_test, size, last_projection, min_windows = tests
-    env_prev = prev[0]
-    nn = m.shape[0]
-    env = np.empty(nn)
-    scratch = np.empty(nn)
-    full = True
-    work = 0.0
-    scale_force = dt * steps
-    while p < stop:
-        _reset(stats)
-        work = advance_period(mode, full, state, nodes, ke, tools, rop, vreg, p * window,
-                              dt, steps, stats, ktop)
-        p += 1
-        umin, umax, fsum = stats[0], stats[1], stats[5]
-        for i in range(nn):
-            env[i] = 0.5 * (umax[i] - umin[i])
-            scratch[i] = fsum[i] * m[i] / scale_force
-        totals[p - 1] = _pairwise(scratch, 0, nn)
-        if p > 1:
-            scale = _pymax(_npmax(env), 1e-300)
-            change = _max_change(env, env_prev) / scale
-            if p > k:
-                d = abs(totals[p - 1] - totals[p - 1 - k]) \
-                    / _pymax(abs(totals[p - 1]), 1e-300)
-                change = _pymax(change, d / fraction)
-            else:
-                change = _pymax(change, 2 * tol)
-            if p >= first_test and change <= tol:
-                return 1, p, change, work
-        if p > last_projection and _block_add(stats, steps, m, size, tol, block_fraction,
-                                              blocks, block_info, scratch) \
-                and p >= min_windows:
-            return 2, p, change, work
-        for i in range(nn):
-            env_prev[i] = env[i]
-    return 0, p, change, work
+def _axial_stamp() -> int:
+    """A digest of :mod:`aotdrag.dynamics.axial`'s source (0 where it cannot be read)."""
+    try:
+        data = Path(axial.__file__).read_bytes()
+    except (OSError, TypeError):
+        return 0
+    return int.from_bytes(hashlib.sha256(data).digest()[:7], "little")
 
 
-@njit(cache=True, error_model="numpy", fastmath=False)
-def settled_windows(kernel, state, stats, m, window, tol, windows, block, block_fraction,
-                    onset, blocks, block_info, tails, tail_info):
-    """The windows of ``hybrid_solve.run_settled`` until a stop test passes or
-    max_windows were run.
+def _window_loops(stamp):
+    """The window loops, closures over ``stamp``: numba's cache keys a function on its own
+    file and the contents of its closure, so the digest of axial.py there makes a change
+    of the kernel they compile in (:func:`~aotdrag.dynamics.axial.advance_period`)
+    recompile them, as it recompiles the kernel, instead of loading stale code."""
 
-    kernel, state, stats, m, window : as :func:`reduced_windows`.   tol : the tolerance.
-    windows : (min_windows, max_windows, tail: the windows at the end whose means are
-        summed in ``tails``, ``tail_info[0]`` of them).   block : windows per block (> 0).
-    block_fraction : the block test's drift fraction.   onset : the block test starts
-        once the change stalled within this times tol.
-    blocks, block_info : the block test's state (module docstring).
+    @njit(cache=True, error_model="numpy", fastmath=False)
+    def reduced_windows(kernel, state, stats, m, window, p, stop, change, prev, totals, drift,
+                        tests, blocks, block_info):
+        """Windows ``p`` (windows run so far) to ``stop`` (exclusive, 0-based) of
+        ``hybrid_solve.run_reduced``, each with full statistics, until a stop test passes.
 
-    Returns (how: 0 none passed, 1 the per-window test, 2 the block test; windows run;
-    the last change; the last window's excitation work, J).
-    """
-    mode, nodes, ke, tools, rop, vreg, dt, steps, ktop = kernel
-    min_windows, max_windows, tail = windows
-    nn = m.shape[0]
-    env = np.empty(nn)
-    mean = np.empty(nn)
-    env_prev = np.empty(nn)
-    mean_prev = np.empty(nn)
-    scratch = np.empty(nn)
-    change = np.nan
-    started = False
-    best, best_at = np.inf, 0
-    work = 0.0
-    p = 0
-    while p < max_windows:
-        _reset(stats)
-        in_tail = tail > 0 and p >= max_windows - tail
-        full = started or in_tail
-        work = advance_period(mode, full, state, nodes, ke, tools, rop, vreg, p * window,
-                              dt, steps, stats, ktop)
-        p += 1
-        if in_tail:
-            _accumulate(tails, int(tail_info[0]), stats, steps)
-            tail_info[0] += 1.0
-        umin, umax, usum = stats[0], stats[1], stats[2]
-        for i in range(nn):
-            env[i] = 0.5 * (umax[i] - umin[i])
-            mean[i] = usum[i] / steps
-        if p > 1:
-            scale = _pymax(_npmax(env), 1e-300)
-            change = _pymax(_max_change(env, env_prev), _max_change(mean, mean_prev)) / scale
-            if p >= min_windows and change <= tol:
-                return 1, p, change, work
-        if started and _block_add(stats, steps, m, block, tol, block_fraction, blocks,
-                                  block_info, scratch) and p >= min_windows:
-            return 2, p, change, work
-        if change < best:
-            best, best_at = change, p
-        started = started or (p - best_at >= block and best <= onset * tol)
-        for i in range(nn):
-            env_prev[i] = env[i]
-            mean_prev[i] = mean[i]
-    return 0, p, change, work
+        kernel : :meth:`aotdrag.dynamics.periodic.AxialProblem.kernel_arguments` (mode, nodes,
+            ke, tools, rop, vreg, dt, steps, ktop).
+        state : (u, v), updated.   stats : the last window's statistics on return.
+        m : node masses (kg).   window : its length (s).   change : the last relative change
+            (NaN before the second window).
+        prev : (2, n+1), row 0 the previous window's envelope (read from the second window).
+        totals : total window-mean relative friction (N) of every window, filled at [p:].
+        drift : (tol, drift_windows, drift_fraction, the block test's drift fraction).
+        tests : (first window of the per-window test, block size, last projected window,
+            min_windows).
+        blocks, block_info : the block test's state (module docstring).
+
+        Returns (how: 0 none passed, 1 the per-window test, 2 the block test; windows run;
+        the last change; the last window's excitation work, J).
+        """
+        if stamp < 0:      # never: axial.py's digest, in the cache's key
+            return -1, p, change, 0.0
+        mode, nodes, ke, tools, rop, vreg, dt, steps, ktop = kernel
+        tol, k, fraction, block_fraction = drift
+        first_test, size, last_projection, min_windows = tests
+        env_prev = prev[0]
+        nn = m.shape[0]
+        env = np.empty(nn)
+        scratch = np.empty(nn)
+        full = nn > 0      # True, as a runtime bool: a literal would compile a second kernel
+        work = 0.0
+        scale_force = dt * steps
+        while p < stop:
+            _reset(stats)
+            work = advance_period(mode, full, state, nodes, ke, tools, rop, vreg, p * window,
+                                  dt, steps, stats, ktop)
+            p += 1
+            umin, umax, fsum = stats[0], stats[1], stats[5]
+            for i in range(nn):
+                env[i] = 0.5 * (umax[i] - umin[i])
+                scratch[i] = fsum[i] * m[i] / scale_force
+            totals[p - 1] = _pairwise(scratch, 0, nn)
+            if p > 1:
+                scale = _pymax(_npmax(env), 1e-300)
+                change = _max_change(env, env_prev) / scale
+                if p > k:
+                    d = abs(totals[p - 1] - totals[p - 1 - k]) \
+                        / _pymax(abs(totals[p - 1]), 1e-300)
+                    change = _pymax(change, d / fraction)
+                else:
+                    change = _pymax(change, 2 * tol)
+                if p >= first_test and change <= tol:
+                    return 1, p, change, work
+            if p > last_projection and _block_add(stats, steps, m, size, tol, block_fraction,
+                                                  blocks, block_info, scratch) \
+                    and p >= min_windows:
+                return 2, p, change, work
+            for i in range(nn):
+                env_prev[i] = env[i]
+        return 0, p, change, work
+
+
+    @njit(cache=True, error_model="numpy", fastmath=False)
+    def settled_windows(kernel, state, stats, m, window, tol, windows, block, block_fraction,
+                        onset, blocks, block_info, tails, tail_info):
+        """The windows of ``hybrid_solve.run_settled`` until a stop test passes or
+        max_windows were run.
+
+        kernel, state, stats, m, window : as :func:`reduced_windows`.   tol : the tolerance.
+        windows : (min_windows, max_windows, tail: the windows at the end whose means are
+            summed in ``tails``, ``tail_info[0]`` of them).   block : windows per block (> 0).
+        block_fraction : the block test's drift fraction.   onset : the block test starts
+            once the change stalled within this times tol.
+        blocks, block_info : the block test's state (module docstring).
+
+        Returns (how: 0 none passed, 1 the per-window test, 2 the block test; windows run;
+        the last change; the last window's excitation work, J).
+        """
+        if stamp < 0:      # never: axial.py's digest, in the cache's key
+            return -1, 0, np.nan, 0.0
+        mode, nodes, ke, tools, rop, vreg, dt, steps, ktop = kernel
+        min_windows, max_windows, tail = windows
+        nn = m.shape[0]
+        env = np.empty(nn)
+        mean = np.empty(nn)
+        env_prev = np.empty(nn)
+        mean_prev = np.empty(nn)
+        scratch = np.empty(nn)
+        change = np.nan
+        started = False
+        best, best_at = np.inf, 0
+        work = 0.0
+        p = 0
+        while p < max_windows:
+            _reset(stats)
+            in_tail = tail > 0 and p >= max_windows - tail
+            full = started or in_tail
+            work = advance_period(mode, full, state, nodes, ke, tools, rop, vreg, p * window,
+                                  dt, steps, stats, ktop)
+            p += 1
+            if in_tail:
+                _accumulate(tails, int(tail_info[0]), stats, steps)
+                tail_info[0] += 1.0
+            umin, umax, usum = stats[0], stats[1], stats[2]
+            for i in range(nn):
+                env[i] = 0.5 * (umax[i] - umin[i])
+                mean[i] = usum[i] / steps
+            if p > 1:
+                scale = _pymax(_npmax(env), 1e-300)
+                change = _pymax(_max_change(env, env_prev), _max_change(mean, mean_prev)) / scale
+                if p >= min_windows and change <= tol:
+                    return 1, p, change, work
+            if started and _block_add(stats, steps, m, block, tol, block_fraction, blocks,
+                                      block_info, scratch) and p >= min_windows:
+                return 2, p, change, work
+            if change < best:
+                best, best_at = change, p
+            started = started or (p - best_at >= block and best <= onset * tol)
+            for i in range(nn):
+                env_prev[i] = env[i]
+                mean_prev[i] = mean[i]
+        return 0, p, change, work
+    return reduced_windows, settled_windows
+
+
+reduced_windows, settled_windows = _window_loops(_axial_stamp())
