@@ -11,7 +11,9 @@ each tree runs, in its own process (interleaved, so the machine's load hits all 
 ``tests/well_family_wide.py`` with one of the ``--only`` tags, not skipped, after one untimed
 run (kernels compiled or loaded). Printed per tree: CPU seconds (``time.process_time``) of
 all the runs, of the drivers (``hybrid_solve.run_reduced`` / ``run_settled``), windows run,
-and the sum of the gains (kN), which must be the same for every tree.
+split into the non-rotating problems (the compiled window loops) and the rotating ones
+(``run_periodic``, the dynamics' driver, not changed), and the sum of the gains (kN), which
+must be the same for every tree; ``best``: the run of least driver CPU time.
 """
 
 from __future__ import annotations
@@ -37,14 +39,15 @@ def _child(args):
     from aotdrag import model
     from aotdrag.aot.models import hybrid_solve
     warnings.simplefilter("ignore")
-    count = {"windows": 0, "cpu": 0.0}
+    count = {"windows": 0, "cpu": 0.0, "rot_windows": 0, "rot_cpu": 0.0}
 
     def wrap(f):
-        def run(*a, **k):
+        def run(problem, *a, **k):
             t = time.process_time()
-            r = f(*a, **k)
-            count["cpu"] += time.process_time() - t
-            count["windows"] += r.periods
+            r = f(problem, *a, **k)
+            pre = "rot_" if problem.nodes.rotating else ""   # run_periodic's, unchanged
+            count[pre + "cpu"] += time.process_time() - t
+            count[pre + "windows"] += r.periods
             return r
         return run
     hybrid_solve.run_reduced = wrap(hybrid_solve.run_reduced)
@@ -54,7 +57,7 @@ def _child(args):
              if name.split(" ")[0] not in args.skip
              and (not only or any(tags.get(k) for k in only))]
     model.run(dataclasses.replace(cases[0], aot_model="hybrid"))      # untimed
-    count.update(windows=0, cpu=0.0)
+    count.update(windows=0, cpu=0.0, rot_windows=0, rot_cpu=0.0)
     gains = []
     t = time.process_time()
     for c in cases:
@@ -62,7 +65,8 @@ def _child(args):
         gains.append(r.with_aot.hookload - r.base.hookload)
     cpu = time.process_time() - t
     print(json.dumps({"wells": len(cases), "cpu": cpu, "driver_cpu": count["cpu"],
-                      "windows": count["windows"], "gains": gains}))
+                      "windows": count["windows"], "rot_cpu": count["rot_cpu"],
+                      "rot_windows": count["rot_windows"], "gains": gains}))
 
 
 def main(argv=None):
@@ -85,14 +89,16 @@ def main(argv=None):
                                  capture_output=True, text=True).stdout
             r = json.loads(out.strip().splitlines()[-1])
             print(f"{rep} {src}: wells {r['wells']} cpu {r['cpu']:.2f} s, drivers "
-                  f"{r['driver_cpu']:.2f} s, windows {r['windows']}, gain sum "
+                  f"{r['driver_cpu']:.2f} s, windows {r['windows']} (rotating, run_periodic: "
+                  f"{r['rot_cpu']:.2f} s, {r['rot_windows']} windows), gain sum "
                   f"{sum(r['gains']) / 1e3:.6f} kN", flush=True)
-            if src not in best or r["cpu"] < best[src]["cpu"]:
+            if src not in best or r["driver_cpu"] < best[src]["driver_cpu"]:
                 best[src] = r
     for src, r in best.items():
         print(f"best {src}: cpu {r['cpu']:.2f} s, drivers {r['driver_cpu']:.2f} s, windows "
               f"{r['windows']}, {r['driver_cpu'] / max(r['windows'], 1) * 1e6:.0f} us a "
-              f"window; gains {' '.join(f'{g:.6e}' for g in r['gains'])}")
+              f"window; rotating {r['rot_cpu']:.2f} s, {r['rot_windows']} windows; gains "
+              f"{' '.join(f'{g:.6e}' for g in r['gains'])}")
 
 
 if __name__ == "__main__":
