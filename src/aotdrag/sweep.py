@@ -38,6 +38,7 @@ import dataclasses
 import inspect
 import math
 import os
+import uuid
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
@@ -432,12 +433,24 @@ def _gather(fn, tasks, index_lists, total, n_work, scheduler, progress):
     return out
 
 
-def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=None):
-    """The reduced sweep of ``points`` (whole curves) with a Continuation per curve."""
+#: The meshes of the last reduced sweep this process ran a task of: ``(sweep id, the
+#: Continuation holding them)``. A worker that runs several tasks of one sweep (curves of
+#: the same depths) meshes each depth once, not once per task.
+_PROCESS_MESHES: list = [None, None]
+
+
+def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=None,
+                 sweep_id=None):
+    """The reduced sweep of ``points`` (whole curves) with a Continuation per curve;
+    ``sweep_id``: the meshes are shared with this process's other tasks of that sweep."""
     def continuation(shared):
+        if shared is None and sweep_id is not None and _PROCESS_MESHES[0] == sweep_id:
+            shared = _PROCESS_MESHES[1]
         cont = Continuation(case, warm=warm, meshes=shared, starts=REDUCED_STARTS)
         if shared is None:
             cont.MESHES, cont.MESH_BYTES = 1 << 30, REDUCED_MESH_BYTES
+            if sweep_id is not None:
+                _PROCESS_MESHES[:] = [sweep_id, cont]
         return cont
     return reduced_sweep(case, points, continuation,
                          reduction=reduction, reduce=reduce, progress=progress)
@@ -453,7 +466,9 @@ def _reduced(case, pts, n_work, scheduler, progress, reduce, warm, reduction, lo
     tasks_idx: list[list[int]] = [[] for _ in range(min(n_tasks, len(groups)))]
     for g in groups:             # each curve to the task with the fewest points so far
         min(tasks_idx, key=len).extend(g)
-    tasks = [(case, [pts[k] for k in idx], reduce, warm, reduction) for idx in tasks_idx]
+    sweep_id = uuid.uuid4().hex
+    tasks = [(case, [pts[k] for k in idx], reduce, warm, reduction, None, sweep_id)
+             for idx in tasks_idx]
     return _gather(_run_reduced, tasks, tasks_idx, len(pts), n_work, scheduler, progress)
 
 
