@@ -69,6 +69,31 @@ def test_weight_transfer_is_within_its_tolerance_of_a_run_at_every_wob(cheap):
         assert b == pytest.approx(r.base.hookload, rel=1e-12, abs=1e-6)
 
 
+@pytest.mark.parametrize("well", ["cheap", "family-00"])
+def test_limits_curve_is_within_the_reduced_sweeps_tolerance_of_cold_runs(cheap, well):
+    """``limits``' curve is held to the reduced broomstick's tolerance (0.5 % of the AOT's
+    gain at the limit, at least 1 kN, at least ``tol``): each value that is not a model run
+    is within it of a cold run at its WOB. On family-00, whose curve has a kink (sinusoidal
+    buckling sets in below the limit), the root finder's 100 N took more runs."""
+    from well_family import family
+    case = cheap if well == "cheap" else L.drilling_case(aotdrag.load_case(family(1)[0][1]))
+    crit = "hookload" if well == "cheap" else "helical"
+    res = L.limits(case, criterion=crit, n_transfer=9 if well == "cheap" else 21)
+    wt, lim = res.weight_transfer, res.with_aot
+    gain = lim.result.hookload - lim.result.base.hookload
+    assert gain > 0
+    assert wt.tolerance_N == pytest.approx(max(100.0, 1e3, 5e-3 * gain))
+    assert res.to_dict()["weight_transfer_tolerance_N"] == wt.tolerance_N
+    assert wt.model_run[0] and wt.model_run[-1] and not wt.model_run.all()
+    for w, h, run in zip(wt.wob_N, wt.hookload_N, wt.model_run):
+        if not run:
+            assert abs(h - cold_hookload(case, w)) <= wt.tolerance_N
+    if well != "cheap":
+        strict = L.limits(case, criterion=crit, curve_tol=100.0)
+        assert strict.weight_transfer.tolerance_N == 100.0
+        assert strict.weight_transfer.model_run.sum() > wt.model_run.sum()
+
+
 def test_limits_share_the_runs_of_the_search_and_the_curve(cheap):
     """``limits``: the curve starts at WOB 0 and ends at the larger limit, both runs of the
     search (shared, not run twice); the AOT raises the hookload limit."""

@@ -251,6 +251,7 @@ class LimitsResult:
                "limited_by_without_aot": self.without_aot.limited_by,
                "tolerance_N": self.with_aot.tolerance_N, "has_aot": self.has_aot,
                "weight_transfer": self.weight_transfer.to_dict(),
+               "weight_transfer_tolerance_N": self.weight_transfer.tolerance_N,
                "with_aot": self.with_aot.to_dict(), "without_aot": self.without_aot.to_dict(),
                "reach": None if self.reach is None else self.reach.to_dict(),
                "profile": None if self.profile is None else self.profile.to_dict()}
@@ -574,12 +575,25 @@ def limit_profile(case, depths, criterion=None, min_hookload=None, tol=WOB_TOL,
     return LimitProfile(depths, arr[:, 0], arr[:, 1], crit)
 
 
+def curve_tolerance(tol: float, limit: WobLimit) -> float:
+    """Hookload tolerance (N) of the weight-transfer curve: the reduced sweep's
+    (:data:`aotdrag.sweep_reduced.REDUCTION`: 0.5 % of the AOTs' hookload gain at the
+    limit, at least 1 kN, below what a weight indicator resolves: the curve is read off a
+    plot, as a broomstick is), and at least the root finder's ``tol``."""
+    from ..sweep_reduced import REDUCTION
+    r = limit.result
+    gain = 0.0 if r is None or r.with_aot is None else float(r.hookload - r.base.hookload)
+    return max(float(tol), REDUCTION.force(gain))
+
+
 def limits(case, mode=None, criterion=None, min_hookload=None, tol=WOB_TOL, n_transfer=21,
-           reach_wob=None, profile_depths=None, efficiency=EFFICIENCY) -> LimitsResult:
+           reach_wob=None, profile_depths=None, efficiency=EFFICIENCY,
+           curve_tol=None) -> LimitsResult:
     """Everything ``aotdrag limits`` reports for ``case`` in drilling ``mode`` (default the
-    case's, or slide): the largest WOB with and without the AOTs, the weight-transfer curve
-    from 0 to the larger of the two limits (``n_transfer`` points; :func:`weight_transfer`,
-    to ``tol`` in hookload), optionally the reach at ``reach_wob`` (N) and the limit
+    case's, or slide): the largest WOB with and without the AOTs (to ``tol``, N), the
+    weight-transfer curve from 0 to the larger of the two limits (``n_transfer`` points;
+    :func:`weight_transfer`, to ``curve_tol`` in hookload, default
+    :func:`curve_tolerance`), optionally the reach at ``reach_wob`` (N) and the limit
     against bit depth at ``profile_depths`` (m).
 
     The string without the AOTs goes first (no AOT model: cheap), and its limit seeds the
@@ -596,7 +610,8 @@ def limits(case, mode=None, criterion=None, min_hookload=None, tol=WOB_TOL, n_tr
     top = max(x.wob_N or 0.0 for x in (with_aot, without))
     if top <= 0:
         top = max(c.operation.wob, 10e3)
-    transfer = weight_transfer(c, np.linspace(0.0, top, n_transfer), tol=tol, search=search)
+    ctol = curve_tolerance(tol, with_aot) if curve_tol is None else float(curve_tol)
+    transfer = weight_transfer(c, np.linspace(0.0, top, n_transfer), tol=ctol, search=search)
     rch = None if reach_wob is None else reach(c, reach_wob, crit, min_hookload,
                                                efficiency=efficiency)
     prof = None if profile_depths is None else limit_profile(c, profile_depths, crit,

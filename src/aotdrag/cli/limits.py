@@ -139,6 +139,11 @@ def print_limits(res, units):
     out.print(t)
     out.print(f"root finder: tolerance {fmt(res.with_aot.tolerance_N, 'force', units)}; "
               f"{res.with_aot.message}", markup=False)
+    wt = res.weight_transfer
+    if res.has_aot and wt.model_run is not None and wt.tolerance_N is not None:
+        out.print(f"weight-transfer curve: the AOT model run at {int(wt.model_run.sum())} of "
+                  f"{len(wt.wob_N)} WOBs, the others the frozen-friction T&D within "
+                  f"{fmt(wt.tolerance_N, 'force', units)} of a run", markup=False)
     at = res.with_aot.result or res.without_aot.result
     if at is not None:
         out.print("at the largest WOB:", markup=False)
