@@ -9,11 +9,12 @@ rest). Measured: gains within 1e-5 of each other (docs/aot-models.md, "Fourth ro
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 
 import numpy as np
 import pytest
-from test_hybrid import AT_REST, TWO_TOOLS, _well
+from test_hybrid import AT_REST, AWAY, TWO_TOOLS, _well
 
 from aotdrag.sweep import Continuation
 
@@ -60,3 +61,37 @@ def test_a_neighbours_state_is_placed_by_the_distance_from_the_bit():
     u, v = _start(warm, None, [], md)
     assert md[np.argmax(u)] == pytest.approx(910.0)
     np.testing.assert_allclose(v, -u)
+
+
+def test_a_warm_start_that_sends_the_harmonic_solve_astray_is_retried_cold(monkeypatch):
+    """In a sweep, a neighbour's start can make the H = 3 solve collapse where the cold
+    one does not (the issue's broomstick, slide at 570-2,490 m). The point is then solved
+    cold in the frequency domain, as a single run is, not in time: here every warm
+    harmonic pass from a neighbour is made to report a collapse; the sweep's points equal
+    single runs and say they solved in the frequency domain. A pass warm-started from this point's own
+    previous pass is not retried: its collapse is the point's."""
+    from types import MappingProxyType
+
+    from aotdrag.aot.models import harmonic
+    case = _well(**AWAY)          # one tool 150 m above the bit: the frequency domain
+    d0 = case.operation.bit_depth
+    depths = [d0, d0 - 40.0]
+    singles = {d: _sweep(case, [d], warm=False)[d] for d in depths}
+    real = harmonic.friction
+    warm_calls = []
+
+    def astray(ctx):
+        out = real(ctx)
+        md = getattr(ctx.warm_start, "tool_md", None)
+        if md is None or abs(md[0] - ctx.tools[0].md) < 1e-6:
+            return out                    # cold, or this point's own previous pass
+        warm_calls.append(ctx.warm_start)
+        return dataclasses.replace(out, diagnostics=MappingProxyType(
+            {**out.diagnostics, "fallbacks": ("collapsed",)}))
+    monkeypatch.setattr(harmonic, "friction", astray)
+    swept = _sweep(case, depths)
+    assert warm_calls                                   # the sweep did start warm
+    for d in depths:
+        assert swept[d].aot_domain["domain"] == "frequency"
+        gain = singles[d].hookload - singles[d].base.hookload
+        assert abs(swept[d].hookload - singles[d].hookload) <= 1e-3 * abs(gain)

@@ -389,6 +389,16 @@ def friction(ctx: AotContext) -> AotFriction:
             warm_start=None if warm is None else warm.harmonic)
         h = harmonic.friction(h_ctx)
         why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
+        if _from_elsewhere(h_ctx.warm_start, tools) and s.time_domain == "auto" and why \
+                and set(why) <= {"fallback", "not_converged"}:
+            # a start from elsewhere (a sweep's neighbour) can lead the frequency-domain
+            # solve astray where a cold one is not (the issue's broomstick, slide at
+            # 570-2,490 m: warm H = 3 solves collapsed, cold ones did not, and each such
+            # point ran up to 4 x 2,000 windows in time for a gain of 0-67 kN that the
+            # cold harmonic solve gives): the cold solve decides, as a single run's (a
+            # predictor: the coupling's next pass, from it, is the answer's)
+            h = harmonic.friction(dataclasses.replace(h_ctx, warm_start=None))
+            why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
         use = s.time_domain == "always" or (s.time_domain == "auto" and bool(why))
         # a cold predictor pass (another eta than the answer's) that collapsed or did not
         # converge says nothing of the answer's pass: that pass decides (the issue's
@@ -444,6 +454,14 @@ def _basis(r) -> str:
     if n is True:
         return "its last 20-window means"
     return f"the means of its last {int(n)} windows" if n else "its last window"
+
+
+def _from_elsewhere(warm, tools) -> bool:
+    """``warm`` (a harmonic warm start, or None) was solved with the tools elsewhere in MD:
+    a neighbour's in a sweep (another bit depth), not this point's previous pass."""
+    md = getattr(warm, "tool_md", None)
+    return md is not None and (len(md) != len(tools) or any(
+        abs(m - a.md) > 1e-6 for m, a in zip(md, tools)))
 
 
 def _same_place(warm: HybridWarmStart, ctx: AotContext, tools) -> bool:
