@@ -100,6 +100,14 @@ def test_a_collapsed_or_unconverged_solve_is_said_not_silent(cheap_wells, monkey
     with pytest.warns(RuntimeWarning, match="collapsed"):
         fell = model.run(case)
     assert "aot_model_fallback" in {w.code for w in fell.warnings}
+    # the default hybrid decides itself where the harmonic solve collapses (here: in
+    # time), so the solver's "the describing function is used" would misstate its answer:
+    # not raised, the result says where it solved
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        hyb = model.run(case.replace(aot_model="hybrid"))
+    assert hyb.aot_domain == {"domain": "time", "reasons": ("fallback",)}
     h1 = model.run(dataclasses.replace(case, aot_options={**case.aot_options,
                                                            "harmonics": 1}))
     gain = fell.with_aot.hookload - fell.base.hookload

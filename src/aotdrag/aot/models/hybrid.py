@@ -387,7 +387,7 @@ def friction(ctx: AotContext) -> AotFriction:
             ctx, settings=harmonic.HarmonicSettings(s.harmonics, s.eta, s.gain, s.constants,
                                                 s.damping),
             warm_start=None if warm is None else warm.harmonic)
-        h = harmonic.friction(h_ctx)
+        h = _quiet(harmonic.friction, h_ctx)
         why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
         if _from_elsewhere(h_ctx.warm_start, tools) and s.time_domain == "auto" and why \
                 and set(why) <= {"fallback", "not_converged"}:
@@ -397,7 +397,7 @@ def friction(ctx: AotContext) -> AotFriction:
             # point ran up to 4 x 2,000 windows in time for a gain of 0-67 kN that the
             # cold harmonic solve gives): the cold solve decides, as a single run's (a
             # predictor: the coupling's next pass, from it, is the answer's)
-            h = harmonic.friction(dataclasses.replace(h_ctx, warm_start=None))
+            h = _quiet(harmonic.friction, dataclasses.replace(h_ctx, warm_start=None))
             why = needs_time_domain(h.diagnostics, ctx.operation) + _own_reasons(ctx)
         use = s.time_domain == "always" or (s.time_domain == "auto" and bool(why))
         # a cold predictor pass (another eta than the answer's) that collapsed or did not
@@ -454,6 +454,18 @@ def _basis(r) -> str:
     if n is True:
         return "its last 20-window means"
     return f"the means of its last {int(n)} windows" if n else "its last window"
+
+
+def _quiet(fn, *args):
+    """``fn(*args)`` without the frequency-domain solver's RuntimeWarnings (a collapse, a
+    fallback to the describing function): the hybrid reads them from the diagnostics and
+    decides itself (the time domain, a cold retry), so the solver's own words ("the
+    describing function is used") would misstate the answer; the result says where it
+    solved (``Result.aot_domain``)."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return fn(*args)
 
 
 def _from_elsewhere(warm, tools) -> bool:
