@@ -85,6 +85,8 @@ REDUCED_STARTS = 100_000
 #: order; 1.6 MB a mesh of 6,600 elements, so a 6.5 km curve at 1 m elements, 206 depths,
 #: is meshed once instead of 2.5 times: benchmarks/README.md, "Meshes kept").
 REDUCED_MESH_BYTES = 512 * 2**20
+#: Tasks per worker of a reduced sweep at most (one curve a task).
+REDUCED_TASKS_PER_WORKER = 8
 #: Chunks per worker: more chunks balance the load and refresh the progress more often;
 #: fewer keep more neighbours together for continuation.
 CHUNKS_PER_WORKER = 2
@@ -461,8 +463,13 @@ def _reduced(case, pts, n_work, scheduler, progress, reduce, warm, reduction, lo
     tasks as :data:`CHUNKS_PER_WORKER` per worker, the largest curves first)."""
     if local:
         return _run_reduced(case, pts, reduce, warm, reduction, progress)
-    n_tasks = _task_count(scheduler, n_work)
     groups = sorted(curves(pts), key=lambda g: -len(g))
+    # one curve a task, up to REDUCED_TASKS_PER_WORKER a worker: curves differ in cost
+    # (every depth of a resonant curve is solved), so small tasks balance the workers, and
+    # a worker's tasks of one sweep share their meshes (sweep_id)
+    n_tasks = max(_task_count(scheduler, n_work), min(
+        len(groups), REDUCED_TASKS_PER_WORKER * _task_count(scheduler, n_work)
+        // CHUNKS_PER_WORKER))
     tasks_idx: list[list[int]] = [[] for _ in range(min(n_tasks, len(groups)))]
     for g in groups:             # each curve to the task with the fewest points so far
         min(tasks_idx, key=len).extend(g)
