@@ -11,8 +11,8 @@ carries its wall contact); arrays run from the surface (index 0) to the bit (ind
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
+import weakref
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -319,29 +319,55 @@ def string_grid(lengths: np.ndarray, element_length: float, breaks=(), forced=()
         if length <= 0:
             continue
         end = start + length
-        cuts = [start, end]
-        cuts += [x for x in forced if start + 1e-9 < x < end - 1e-9]
-        cuts.sort()
-        for x in breaks[(breaks > start) & (breaks < end)]:
-            j = int(np.searchsorted(cuts, x))
-            if x - cuts[j - 1] >= snap and cuts[j] - x >= snap:
-                cuts.insert(j, float(x))
+        fixed = sorted([start, end] + [x for x in forced if start + 1e-9 < x < end - 1e-9])
+        # a station is a node unless within snap of the nearest node below (a station kept
+        # before it, or a fixed cut) or of the next fixed cut above
+        kept, i, last = [], 0, -math.inf
+        for x in breaks[(breaks > start) & (breaks < end)].tolist():
+            while fixed[i] < x:
+                i += 1
+            if x - max(fixed[i - 1], last) >= snap and fixed[i] - x >= snap:
+                kept.append(x)
+                last = x
+        cuts = np.array(sorted(fixed + kept))
         least = 1 if min_elements is None else int(min_elements[k])
-        for a, b in itertools.pairwise(cuts):
-            mid = 0.5 * (a + b)
-            el = fine if any(lo <= mid <= hi for lo, hi in zones) else element_length
-            n = max(1, math.ceil((b - a) / el - 1e-9),
-                    math.ceil(least * (b - a) / length - 1e-9))
-            s.append(a + (b - a) * np.arange(1, n + 1) / n)
-            comp.append(np.full(n, k))
+        a, b = cuts[:-1], cuts[1:]
+        mid = 0.5 * (a + b)
+        el = np.full(a.size, float(element_length))
+        for lo, hi in zones:
+            el[(lo <= mid) & (mid <= hi)] = fine
+        n = np.maximum(np.maximum(np.ceil((b - a) / el - 1e-9),
+                                  np.ceil(least * (b - a) / length - 1e-9)), 1).astype(int)
+        first = np.cumsum(n) - n
+        step = np.arange(1, int(n.sum()) + 1) - np.repeat(first, n)
+        s.append(np.repeat(a, n) + np.repeat(b - a, n) * step / np.repeat(n, n))
+        comp.append(np.full(int(n.sum()), k))
         start = end
     return np.concatenate(s), np.concatenate(comp)
+
+
+#: curvature_breaks per survey (a survey is immutable; a sweep meshes it at every depth).
+_BREAKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def curvature_breaks(survey) -> np.ndarray:
     """MDs (m) of the survey stations where the curvature vector of the minimum-curvature
     path changes (the build/turn rate or the plane of the bend): the nodes a mesh needs so
     that no element averages two arcs."""
+    try:
+        return _BREAKS[survey]
+    except (KeyError, TypeError):
+        pass
+    out = _curvature_breaks(survey)
+    out.setflags(write=False)
+    try:
+        _BREAKS[survey] = out
+    except TypeError:        # not weakly referable: not cached
+        pass
+    return out
+
+
+def _curvature_breaks(survey) -> np.ndarray:
     md = np.asarray(survey.md, dtype=float)
     if md.size < 3:
         return np.zeros(0)
