@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
@@ -149,6 +152,7 @@ class TndResult:
     def to_frame(self) -> pd.DataFrame:
         """Per-node table; element quantities are given at the element's lower node
         (the bit node repeats the last element)."""
+        import pandas as pd  # here: a sweep's worker processes never tabulate
         def at_nodes(e):
             return np.append(e, e[-1])
         return pd.DataFrame({
