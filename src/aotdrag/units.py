@@ -16,11 +16,14 @@ from __future__ import annotations
 import math
 import re
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pint
 
 from .errors import InputError
+
+if TYPE_CHECKING:
+    import pint
 
 G = 9.80665  # standard gravity, m/s2
 WATER_DENSITY = 1000.0  # kg/m3 per specific-gravity unit (1 sg = 8.345 ppg), as most T&D software
@@ -41,6 +44,9 @@ FT_PER_MIN = FOOT / 60.0          # m/s
 
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:
+    # pint is imported here, at the first quantity read: a sweep's worker processes (and
+    # anything that only computes in SI) never load it
+    import pint
     ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     # Oilfield units pint does not know. sg: specific gravity relative to water;
     # ppg: pounds per US gallon (mud weight).
@@ -334,6 +340,7 @@ _ANGLE_POWERS = {"angle": (1,), "curvature": (0, 1), "frequency": (0, 1),
 
 
 def _pint_quantity(value: str, kind: str, field):
+    import pint
     ureg = registry()
     try:
         number, unit = split_quantity(value)
@@ -403,6 +410,7 @@ def to_si(value, kind: str, field: str | None = None) -> float:
             raise InputError(f"{value!r} rad is more than a full turn: a bare number is "
                              f"radians; write '{value} deg'", field)
     elif isinstance(value, str):
+        import pint
         q = _pint_quantity(value, kind, field)
         if kind in ("frequency", "rotary_speed"):
             try:
@@ -432,6 +440,7 @@ def consistency_to_si(value, n: float, field: str | None = None) -> float:
     stress times a time to the power ``n`` (``"0.8 Pa*s^0.7"``,
     ``"3.2 lbf*s^0.7/(100*ft**2)"``); ``n`` the flow behaviour index."""
     if isinstance(value, str) and split_quantity(value)[1]:
+        import pint
         q0 = _pint_quantity(value, "dimensionless", field)
         try:
             out = float((q0 / registry().second ** float(n)).to("Pa").magnitude)
