@@ -38,6 +38,7 @@ import dataclasses
 import inspect
 import math
 import os
+import uuid
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
@@ -84,6 +85,8 @@ REDUCED_STARTS = 100_000
 #: order; 1.6 MB a mesh of 6,600 elements, so a 6.5 km curve at 1 m elements, 206 depths,
 #: is meshed once instead of 2.5 times: benchmarks/README.md, "Meshes kept").
 REDUCED_MESH_BYTES = 512 * 2**20
+#: Tasks per worker of a reduced sweep at most (one curve a task).
+REDUCED_TASKS_PER_WORKER = 8
 #: Chunks per worker: more chunks balance the load and refresh the progress more often;
 #: fewer keep more neighbours together for continuation.
 CHUNKS_PER_WORKER = 2
@@ -432,12 +435,24 @@ def _gather(fn, tasks, index_lists, total, n_work, scheduler, progress):
     return out
 
 
-def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=None):
-    """The reduced sweep of ``points`` (whole curves) with a Continuation per curve."""
+#: The meshes of the last reduced sweep this process ran a task of: ``(sweep id, the
+#: Continuation holding them)``. A worker that runs several tasks of one sweep (curves of
+#: the same depths) meshes each depth once, not once per task.
+_PROCESS_MESHES: list = [None, None]
+
+
+def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=None,
+                 sweep_id=None):
+    """The reduced sweep of ``points`` (whole curves) with a Continuation per curve;
+    ``sweep_id``: the meshes are shared with this process's other tasks of that sweep."""
     def continuation(shared):
+        if shared is None and sweep_id is not None and _PROCESS_MESHES[0] == sweep_id:
+            shared = _PROCESS_MESHES[1]
         cont = Continuation(case, warm=warm, meshes=shared, starts=REDUCED_STARTS)
         if shared is None:
             cont.MESHES, cont.MESH_BYTES = 1 << 30, REDUCED_MESH_BYTES
+            if sweep_id is not None:
+                _PROCESS_MESHES[:] = [sweep_id, cont]
         return cont
     return reduced_sweep(case, points, continuation,
                          reduction=reduction, reduce=reduce, progress=progress)
@@ -448,12 +463,19 @@ def _reduced(case, pts, n_work, scheduler, progress, reduce, warm, reduction, lo
     tasks as :data:`CHUNKS_PER_WORKER` per worker, the largest curves first)."""
     if local:
         return _run_reduced(case, pts, reduce, warm, reduction, progress)
-    n_tasks = _task_count(scheduler, n_work)
     groups = sorted(curves(pts), key=lambda g: -len(g))
+    # one curve a task, up to REDUCED_TASKS_PER_WORKER a worker: curves differ in cost
+    # (every depth of a resonant curve is solved), so small tasks balance the workers, and
+    # a worker's tasks of one sweep share their meshes (sweep_id)
+    n_tasks = max(_task_count(scheduler, n_work), min(
+        len(groups), REDUCED_TASKS_PER_WORKER * _task_count(scheduler, n_work)
+        // CHUNKS_PER_WORKER))
     tasks_idx: list[list[int]] = [[] for _ in range(min(n_tasks, len(groups)))]
     for g in groups:             # each curve to the task with the fewest points so far
         min(tasks_idx, key=len).extend(g)
-    tasks = [(case, [pts[k] for k in idx], reduce, warm, reduction) for idx in tasks_idx]
+    sweep_id = uuid.uuid4().hex
+    tasks = [(case, [pts[k] for k in idx], reduce, warm, reduction, None, sweep_id)
+             for idx in tasks_idx]
     return _gather(_run_reduced, tasks, tasks_idx, len(pts), n_work, scheduler, progress)
 
 
