@@ -370,6 +370,10 @@ def _window_loops(stamp):
             if started and _block_add(stats, steps, m, block, tol, block_fraction, blocks,
                                       block_info, scratch) and p >= min_windows:
                 return 2, p, change, work
+            # the friction sums cost the kernel about half again: only where the per-window
+            # change has stalled (no new low in a block's windows) within ``onset`` of tol
+            # (nearbit-03's ripple: 5-10 tol); a run on its way to periodic keeps the
+            # dynamics' driver's cost
             if change < best:
                 best, best_at = change, p
             started = started or (p - best_at >= block and best <= onset * tol)
