@@ -1,4 +1,5 @@
-"""One default-model (``harmonic``) solve against the paper's model, today's ``main`` and
+"""One default-model (``--model``, default ``hybrid``; the columns say "harmonic", the
+model of the first measurements) solve against the paper's model, today's ``main`` and
 the coupled dynamics, per family well (issue 24's per-run targets).
 
 Run:  PYTHONPATH=src .venv/bin/python benchmarks/bench_solve.py [--families slide,wide]
@@ -52,6 +53,8 @@ def _load(text):
 
 
 CLOCK = {"wall": time.perf_counter, "cpu": time.process_time}
+#: The AOT model timed (``--model``; the package default since 2026-12-20 is ``hybrid``).
+MODEL = ["hybrid"]
 
 
 def _best(case, repeat, clock="wall"):
@@ -69,7 +72,7 @@ def measure(text, repeat, clock="wall") -> dict:
     """Warm ``model.run`` of the default model and of ``averaged``: best times (s), gain
     (N), the frequency domain's grid nodes and coupling passes."""
     case = _load(text)
-    c = dataclasses.replace(case, aot_model="harmonic", aot_options={})
+    c = dataclasses.replace(case, aot_model=MODEL[0], aot_options={})
     t_h, r = _best(c, repeat, clock)
     t_a, _ = _best(dataclasses.replace(case, aot_model="averaged", aot_options={}), repeat,
                    clock)
@@ -80,7 +83,7 @@ def measure(text, repeat, clock="wall") -> dict:
 def dynamic_time(text) -> float:
     """Wall time (s) of the coupled dynamics (compare_depth, 3 extra runs at most)."""
     from aotdrag.analysis.validation import compare_depth
-    case = dataclasses.replace(_load(text), aot_model="harmonic", aot_options={})
+    case = dataclasses.replace(_load(text), aot_model=MODEL[0], aot_options={})
     t = time.perf_counter()
     compare_depth(case, coupled_iterations=3)
     return time.perf_counter() - t
@@ -118,7 +121,10 @@ def main():
     ap.add_argument("--clock", choices=sorted(CLOCK), default="wall")
     ap.add_argument("--out")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--model", default="hybrid",
+                    help="the AOT model timed (the 'harmonic' columns), default hybrid")
     a = ap.parse_args()
+    MODEL[0] = a.model
     if a.worker:
         return worker(a.repeat, a.clock)
     import warnings
@@ -128,7 +134,7 @@ def main():
     if a.main_python and Path(a.main_python).exists():
         main_proc = subprocess.Popen(
             [a.main_python, __file__, "--worker", "--repeat", str(a.repeat), "--clock",
-             a.clock],
+             a.clock, "--model", a.model],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
             cwd=str(Path(a.main_python).resolve().parents[2]),
             env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
