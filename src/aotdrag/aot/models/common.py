@@ -10,7 +10,7 @@ from numba import njit
 
 from ...tnd.operations import friction_split
 
-__all__ = ["ROTATION_QUADRATURE", "averaged_with_rotation", "reference_friction",
+__all__ = ["ROTATION_BOUND", "ROTATION_QUADRATURE", "averaged_with_rotation", "reference_friction",
            "wave_section"]
 
 #: Points of the periodic trapezoid rule for the period average with rotation (spectrally
@@ -44,21 +44,105 @@ for _k, _s in enumerate(_SINES):
 _SINE_COUNT = np.array([s.size for s in _SINES], np.int64)
 
 
+#: A priori rules of 4, 8, ... :data:`ROTATION_QUADRATURE` points (every multiple of 4),
+#: their paired sines as rows of one array (zero-padded).
+_APRIORI = [_quadrature_sines(q) for q in range(4, ROTATION_QUADRATURE + 1, 4)]
+_APRIORI_TABLE = np.zeros((len(_APRIORI), max(s.size for s in _APRIORI)))
+for _k, _s in enumerate(_APRIORI):
+    _APRIORI_TABLE[_k, :_s.size] = _s
+#: The a priori rule's error bound, relative to the largest coefficient |mu_d| + |mu_s -
+#: mu_d|: a tenth of the adaptive rule's agreement (1e-13 of mu).
+ROTATION_BOUND = 1e-14
+
+
 def averaged_with_rotation(v_ax, amp, v_rot, mu_s, mu_d, v0):
     """Period average of the axial and tangential friction coefficients when the pipe
     rotates (surface speed v_rot > 0, m/s) and vibrates axially (V + A sin θ, m/s): the
     friction vector −μ(|v|) v/|v| of Eq. 1 averaged over θ; reduces to Eq. 5 as
-    v_rot → 0. The periodic trapezoid (midpoint) rule, compiled: per element the rules of
-    16, 32, ... points in turn until two in a row agree to 1e-13 of μ (spectral
-    convergence: the integrand is analytic where the pipe rotates, so the finer of the
-    two is exact to rounding; far from the tool, where A is small against v_rot, 16-32
-    points do), at most :data:`ROTATION_QUADRATURE` points."""
+    v_rot → 0. The periodic trapezoid (midpoint) rule, compiled, with per element the
+    fewest points (a multiple of 4) whose error bound (:func:`_points_needed`) is below
+    :data:`ROTATION_BOUND` of μ; where that would take more than
+    :data:`ROTATION_QUADRATURE` points (A far above v_rot) or v_rot = 0, the adaptive rule
+    (16, 32, ... points until two in a row agree to 1e-13 of μ, at most
+    :data:`ROTATION_QUADRATURE`); A = 0 is the law at V itself."""
     v_rot_a, amp_a, mu_s_a, mu_d_a, v0_a = (np.ascontiguousarray(a, dtype=float) for a in
                                             np.broadcast_arrays(v_rot, amp, mu_s, mu_d, v0))
     shape = amp_a.shape
-    ax, tg = _rotation_average(float(v_ax), amp_a.ravel(), v_rot_a.ravel(), mu_s_a.ravel(),
-                               mu_d_a.ravel(), v0_a.ravel(), _SINE_TABLE, _SINE_COUNT)
+    ax, tg = _rotation_average_apriori(float(v_ax), amp_a.ravel(), v_rot_a.ravel(),
+                                       mu_s_a.ravel(), mu_d_a.ravel(), v0_a.ravel(),
+                                       _APRIORI_TABLE, _SINE_TABLE, _SINE_COUNT,
+                                       ROTATION_BOUND)
     return ax.reshape(shape), tg.reshape(shape)
+
+
+#: Fractions z of the strip's half-width (A sinh y' = z v_rot) the bound is taken at: the
+#: first is within 1 % of the best of six on the issue-24 lateral's elements (A/v_rot from
+#: 1e-3 to 0.8), the second only where the first asks for more than the largest rule.
+_STRIP_FRACTIONS = (0.9375, 0.984375)
+
+
+@njit(cache=True, error_model="numpy")
+def _points_at(v_ax, amp, vr, tol, z):
+    """The bound of :func:`_points_needed` at one fraction ``z`` of the strip."""
+    sh = z * vr / amp
+    ch = math.sqrt(1.0 + sh * sh)
+    wr = abs(v_ax) + amp * ch
+    wmax = math.sqrt(wr * wr + amp * amp * sh * sh)
+    m = max(wmax, vr) / ((1.0 - z) * vr)
+    # log(sh + ch) = asinh(sh) = y'; 2 m/tol > 1e13, so log1p(2 m/tol) = log(2 m/tol)
+    return math.log1p(2.0 * m / tol) / math.log(sh + ch)
+
+
+@njit(cache=True, error_model="numpy")
+def _points_needed(v_ax, amp, vr, tol, qmax):
+    """Points q of the periodic midpoint rule for which the mean over θ of
+    μ(s) w/s and μ(s) v_rot/s (w = V + A sin θ, s = sqrt(w² + v_rot²), A > 0, v_rot > 0)
+    is within ``tol`` (|μ_d| + |μ_s − μ_d|) of the period mean (a real number, not rounded
+    to a multiple of 4; the second fraction of :data:`_STRIP_FRACTIONS` only where the
+    first gives more than ``qmax``).
+
+    The integrand is analytic in θ = t + iy except where w = ±i v_rot; there
+    A |cos t| sinh|y| = v_rot, so it is analytic in the strip |y| < asinh(v_rot/A). On
+    |y| <= y' with A sinh y' = z v_rot (z < 1): |Im w| <= z v_rot, so
+    |s|² = |w − i v_rot||w + i v_rot| >= (1 − z)² v_rot², Re s >= 0 (w² + v_rot² stays off
+    the negative axis, the principal root continues hypot) and |e^(−s/V0)| <= 1, hence
+    |μ(s)| <= |μ_d| + |μ_s − μ_d| and the integrands are bounded by that times
+    M = max(|w|, v_rot)/((1 − z) v_rot), |w| <= hypot(|V| + A cosh y', A sinh y'). The
+    trapezoid rule's error is then at most 2 M/(e^(q y') − 1) (Trefethen & Weideman 2014,
+    SIAM Review 56, Thm 3.2)."""
+    q = _points_at(v_ax, amp, vr, tol, _STRIP_FRACTIONS[0])
+    if q > qmax:
+        q = min(q, _points_at(v_ax, amp, vr, tol, _STRIP_FRACTIONS[1]))
+    return q
+
+
+@njit(cache=True, error_model="numpy")
+def _rotation_average_apriori(v_ax, amp, v_rot, mu_s, mu_d, v0, table, sines, counts,
+                              bound):
+    """Kernel of :func:`averaged_with_rotation`: per element the rule of ``table`` (row k:
+    4 (k + 1) points, paired) with the fewest points whose bound (:func:`_points_needed`)
+    is below ``bound``; the adaptive rule (:func:`_rotation_average` on ``sines``,
+    ``counts``) where none is."""
+    n = amp.size
+    ax, tg = np.empty(n), np.empty(n)
+    rules = table.shape[0]
+    one = np.empty(1)
+    for e in range(n):
+        ms, md, g, vr, a = mu_s[e], mu_d[e], v0[e], v_rot[e], amp[e]
+        if a == 0.0:
+            ax[e], tg[e] = _rule(v_ax, 0.0, vr, ms, md, g, table[0], 1)
+            continue
+        q = _points_needed(v_ax, a, vr, bound, 4.0 * rules) if vr > 0.0 else np.inf
+        k = int(math.ceil(q / 4.0)) - 1 if q < 4.0 * rules else rules
+        if k < rules:
+            k = max(k, 0)
+            ax[e], tg[e] = _rule_sqrt(v_ax, a, vr, ms, md, g, table[k], 2 * (k + 1))
+        else:
+            one[0] = a
+            x, t = _rotation_average(v_ax, one, v_rot[e:e + 1], mu_s[e:e + 1],
+                                     mu_d[e:e + 1], v0[e:e + 1], sines, counts)
+            ax[e], tg[e] = x[0], t[0]
+    return ax, tg
 
 
 @njit(cache=True, error_model="numpy")
@@ -71,6 +155,25 @@ def _rule(v_ax, amp, vr, ms, md, g, sines, q):
     for k in range(q):
         va = v_ax + amp * sines[k]
         sp = math.hypot(va, vr)
+        if sp > 0.0:
+            m = md
+            if ms != md:
+                m = md + (ms - md) * (math.exp(-sp / g) if g > 0.0 else 1.0)
+            m /= sp
+            sa += m * va
+            st += m * vr
+    return sa / q, st / q
+
+
+@njit(cache=True, error_model="numpy")
+def _rule_sqrt(v_ax, amp, vr, ms, md, g, sines, q):
+    """:func:`_rule` with |v| as sqrt(va² + vr²) (no overflow below 1e150 m/s; a third
+    faster than hypot, equal to an ulp)."""
+    sa = 0.0
+    st = 0.0
+    for k in range(q):
+        va = v_ax + amp * sines[k]
+        sp = math.sqrt(va * va + vr * vr)
         if sp > 0.0:
             m = md
             if ms != md:
