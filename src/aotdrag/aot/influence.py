@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.optimize import brentq
 
 from .. import friction
@@ -107,6 +108,42 @@ def influence_quasi_static(lam_f):
     return _out(lam_f.copy()), _out(lam_f / 8.0)
 
 
+@njit(cache=True, error_model="numpy")
+def _eq11_point(lam, lam_f, alpha, beta, a, b):
+    """Eq. 11 at one (lambda, lambda_F), the only place its branches and its regime limits
+    are written: ``(L, u EA/F_e, regime)`` with regime 0 quasi-static, 1 transition, 2 wave
+    (comparisons with NaN are false: NaN is the transition's, NaN)."""
+    if lam_f <= alpha * lam:
+        return lam_f, lam_f / 8.0, 0
+    if lam_f >= beta * lam:
+        ratio = lam / lam_f                  # lambda_F = inf, lambda finite: 0
+        d = 1.0 - ratio * ratio
+        root = math.sqrt(d) if d > 0.0 else (0.0 if d <= 0.0 else math.nan)
+        return 2.0 * lam_f * root, 0.5 * lam * root, 2
+    return lam + a * (lam_f - lam), lam / 8.0 + b * (lam_f - lam), 1
+
+
+@njit(cache=True, error_model="numpy")
+def _eq11_loop(lam, lam_f, alpha, beta, a, b):
+    """:func:`_eq11_point` over 1-D arrays."""
+    n = lam.size
+    length, u_norm = np.empty(n), np.empty(n)
+    code = np.empty(n, np.int8)
+    for i in range(n):
+        length[i], u_norm[i], code[i] = _eq11_point(lam[i], lam_f[i], alpha, beta, a, b)
+    return length, u_norm, code
+
+
+def _eq11_arrays(lam, lam_f, alpha, beta, a, b):
+    """Eq. 11 on broadcast arrays: ``(L, u EA/F_e, regime code)`` of the input's shape."""
+    lam, lam_f = np.broadcast_arrays(np.asarray(lam, float), np.asarray(lam_f, float))
+    shape = lam.shape
+    length, u_norm, code = _eq11_loop(np.ascontiguousarray(lam).ravel(),
+                                      np.ascontiguousarray(lam_f).ravel(), float(alpha),
+                                      float(beta), float(a), float(b))
+    return length.reshape(shape), u_norm.reshape(shape), code.reshape(shape)
+
+
 def regime_masks(lam, lam_f, alpha, beta):
     """The regime classifier of Eq. 11 (the only one; :func:`regime`, :func:`eq11` and the
     study's fit use it): boolean arrays ``(quasi, wave)``, quasi-static where
@@ -118,17 +155,14 @@ def regime_masks(lam, lam_f, alpha, beta):
     lam, lam_f : wave and force characteristic lengths lambda, lambda_F, m (broadcast).
     alpha, beta : regime limits of Eq. 11 (raw numbers: no validation, so a fit may try any).
     """
-    lam, lam_f = np.broadcast_arrays(np.asarray(lam, float), np.asarray(lam_f, float))
-    with np.errstate(invalid="ignore"):
-        quasi = lam_f <= alpha * lam
-        wave = ~quasi & (lam_f >= beta * lam)
-    return quasi, wave
+    code = _eq11_arrays(lam, lam_f, alpha, beta, 0.0, 0.0)[2]
+    return code == 0, code == 2
 
 
 def eq11(lam, lam_f, alpha, beta, a, b):
-    """Eq. 11 with raw constants: ``(L, u_max EA/F_e)`` in m (arrays), the only place its
-    branches are written (:func:`influence_piecewise` validates the constants first; the
-    study's fit calls this with trial values).
+    """Eq. 11 with raw constants: ``(L, u_max EA/F_e)`` in m (arrays), compiled
+    (:func:`_eq11_point`, the only place its branches are written; :func:`influence_piecewise`
+    validates the constants first; the study's fit calls this with trial values).
 
     - lambda_F <= alpha lambda: Eq. 10, L = lambda_F, u EA/F_e = lambda_F/8;
     - lambda_F >= beta lambda: Eq. 9, L = 2 lambda_F r, u EA/F_e = lambda r / 2 with
@@ -138,16 +172,7 @@ def eq11(lam, lam_f, alpha, beta, a, b):
     With lambda = 1 this is the normalised form (L/lambda, u EA/(F_e lambda)) at
     r = lambda_F/lambda.
     """
-    lam, lam_f = np.broadcast_arrays(np.asarray(lam, float), np.asarray(lam_f, float))
-    quasi, wave = regime_masks(lam, lam_f, alpha, beta)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(np.isinf(lam_f) & np.isfinite(lam), 0.0, lam / lam_f)
-        root = np.sqrt(np.maximum(1.0 - ratio * ratio, 0.0))
-        wl, wu = 2.0 * lam_f * root, 0.5 * lam * root
-        tl = lam + a * (lam_f - lam)
-        tu = lam / 8.0 + b * (lam_f - lam)
-    length = np.where(quasi, lam_f, np.where(wave, wl, tl))
-    u_norm = np.where(quasi, lam_f / 8.0, np.where(wave, wu, tu))
+    length, u_norm, _ = _eq11_arrays(lam, lam_f, alpha, beta, a, b)
     return length, u_norm
 
 
@@ -463,8 +488,8 @@ def influence_on_string(md, contact_force_e, mu_e, tool_md, force, omega, youngs
         lo, hi = max(-0.5 * length, x_top), min(0.5 * length, x_bit)
         q_zone = float(np.interp(hi, x, cum) - np.interp(lo, x, cum))
         q = max(q_zone / (length if cut == "balance" else hi - lo), 0.0)
-        return length - float(eq11(lam, f / q if q > 0 else math.inf, c.alpha, c.beta, c.a,
-                                   c.b)[0])
+        return length - _eq11_point(lam, f / q if q > 0 else math.inf, c.alpha, c.beta,
+                                    c.a, c.b)[0]
 
     hi_l = brentq(g_scalar, lo_l, hi_l, xtol=1e-12 * hi_l, rtol=4 * np.finfo(float).eps,
                   maxiter=200)

@@ -214,12 +214,19 @@ def wave_section(mesh, tool_md, omega):
     c = np.sqrt(mesh.youngs / mesh.density)
     lam = float(np.median(c)) / omega
     lo, hi = tool_md - lam, tool_md + lam
-    overlap = np.clip(np.minimum(mesh.md[1:], hi) - np.maximum(mesh.md[:-1], lo), 0.0, None)
-    if overlap.sum() <= 0:
-        e = int(np.clip(np.searchsorted(mesh.md, tool_md) - 1, 0, mesh.n - 1))
+    md = mesh.md
+    # the elements that overlap [lo, hi] only (the others add zeros)
+    i0 = max(int(np.searchsorted(md, lo, side="right")) - 1, 0)
+    i1 = min(max(int(np.searchsorted(md, hi, side="left")), i0 + 1), mesh.n)
+    w = slice(i0, i1)
+    overlap = np.clip(np.minimum(md[i0 + 1:i1 + 1], hi) - np.maximum(md[i0:i1], lo), 0.0,
+                      None)
+    total = overlap.sum()
+    if total <= 0:
+        e = int(np.clip(np.searchsorted(md, tool_md) - 1, 0, mesh.n - 1))
         return float(mesh.youngs[e]), float(mesh.density[e]), float(mesh.area[e])
-    ea = overlap.sum() / np.sum(overlap / mesh.ea)
-    rho_a = np.sum(overlap * mesh.density * mesh.area) / overlap.sum()
-    youngs = np.sum(overlap * mesh.youngs) / overlap.sum()
+    ea = total / np.sum(overlap / mesh.ea[w])
+    rho_a = np.sum(overlap * mesh.density[w] * mesh.area[w]) / total
+    youngs = np.sum(overlap * mesh.youngs[w]) / total
     area = ea / youngs
     return float(youngs), float(rho_a / area), float(area)

@@ -11,6 +11,7 @@ Its chosen numbers (gain, harmonics, eta, grid) are data with their provenance
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 
@@ -18,6 +19,7 @@ import numpy as np
 
 from ...dynamics.harmonic_base import R_TOL
 from ...friction import averaged
+from ..constants import resolve_constants
 from ..elements import moving_fraction
 from ..influence import influence_on_string
 from ..zone import Zone
@@ -197,6 +199,32 @@ def _predictor(settings: HarmonicSettings, warm) -> bool:
     return _pass_eta(settings, warm) != float(settings.eta or HARMONIC_ETA)
 
 
+#: The zone numbers of the last few passes (:func:`_string_influence`).
+_INFLUENCE_CACHE: deque = deque(maxlen=8)
+
+
+def _same(kept, a) -> bool:
+    return kept.shape == np.shape(a) and np.array_equal(kept, a)
+
+
+def _string_influence(md, fn, mu, tool, youngs, density, area, constants):
+    """Eq. 11's zone of ``tool`` on the string for the Zone report
+    (:func:`aotdrag.aot.influence.influence_on_string`), the same object again for the
+    same inputs: a coupling's passes that do not change the contact force (rotating off
+    bottom the axial friction, hence the tension, does not change) and a sweep's points
+    at one depth ask for it again."""
+    key = (float(tool.md), float(tool.force), float(tool.omega), youngs, density, area,
+           resolve_constants(constants))
+    for k, md0, fn0, mu0, out in list(_INFLUENCE_CACHE):
+        if k == key and _same(md0, md) and _same(fn0, fn) and _same(mu0, mu):
+            return out
+    out = influence_on_string(md, fn, mu, tool.md, tool.force, tool.omega, youngs, density,
+                              area, constants=constants)
+    _INFLUENCE_CACHE.append((key, np.array(md, float), np.array(fn, float),
+                             np.array(mu, float), out))
+    return out
+
+
 def friction(ctx: AotContext) -> AotFriction:
     """U(x) from the frequency domain, μ̄ per element (module docstring)."""
     mesh, op, s = ctx.mesh, ctx.operation, ctx.settings
@@ -240,8 +268,8 @@ def friction(ctx: AotContext) -> AotFriction:
     zones = []
     for a, t in zip(active, res.tools):
         youngs, density, area = wave_section(mesh, a.md, a.omega)
-        inf = influence_on_string(mesh.md, fn, mesh.mu_s, a.md, a.force, a.omega,
-                                  youngs, density, area, constants=s.constants)
+        inf = _string_influence(mesh.md, np.asarray(fn, float), mesh.mu_s, a, youngs,
+                                density, area, s.constants)
         zones.append(Zone(
             a.name, a.md, model=ctx.kind, force_N=a.force, frequency_Hz=a.frequency,
             length_m=float(t.length_m), u_max_m=float(t.u_max_m), regime=str(inf.regime),
