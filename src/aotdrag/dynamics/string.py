@@ -84,6 +84,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+from numba import njit
 
 from ..errors import InputError
 from .envelope import influence_extent
@@ -141,6 +142,49 @@ class AxialGrid:
         return 0.5 * (self.md[1:] + self.md[:-1])
 
 
+@njit(cache=True, error_model="numpy")
+def _cell_integrals(values, h, s_old, s_new):
+    """Integral over each new element [s_new[i], s_new[i+1]] of each row of ``values`` (per
+    old element of length ``h``, nodes ``s_old``; both grids increasing): the cumulative
+    sum of values times h read at the new nodes by linear interpolation and differenced,
+    with the arithmetic of np.cumsum and np.interp (a sequential sum; slope times
+    x - xp[j] plus fp[j], a node's value where x is on it or beyond an end), so the numbers
+    of ``np.diff(np.interp(s_new, s_old, cumsum))`` to the bit, one walk for every row."""
+    rows, n = values.shape
+    m = s_new.size
+    # np.interp's interval of each new node: s_old[j] <= x < s_old[j + 1]
+    j = np.empty(m, np.int64)
+    k = 0
+    for i in range(m):
+        while k < n and s_old[k + 1] <= s_new[i]:
+            k += 1
+        j[i] = k
+    out = np.empty((rows, max(m - 1, 0)))
+    cum = np.empty(n + 1)
+    for r in range(rows):
+        acc = 0.0
+        cum[0] = 0.0
+        for e in range(n):
+            acc += values[r, e] * h[e]
+            cum[e + 1] = acc
+        last = 0.0
+        for i in range(m):
+            x, jj = s_new[i], j[i]
+            if x < s_old[0]:
+                v = cum[0]
+            elif jj >= n:
+                v = cum[n]
+            elif s_old[jj] == x:
+                v = cum[jj]
+            else:
+                v = (cum[jj + 1] - cum[jj]) / (s_old[jj + 1] - s_old[jj]) * (x - s_old[jj]) \
+                    + cum[jj]
+            if i > 0:
+                out[r, i - 1] = v - last
+            last = v
+    return out
+
+
 def _segment_nodes(a, b, target):
     k = max(1, math.ceil((b - a) / target - 1e-9))
     return a + (b - a) * np.arange(1, k + 1) / k
@@ -174,30 +218,34 @@ def axial_grid(md, h, ea, mass, contact_force, mu_s, mu_d, v0, mu_ref, tool_mds,
     s_new = np.concatenate(s_new)
     s_new[-1] = total
     h_new = np.diff(s_new)
-
-    def integral(values):
-        cum = np.concatenate([[0.0], np.cumsum(np.asarray(values, float) * h)])
-        return np.diff(np.interp(s_new, s_old, cum))
-
+    h = np.asarray(h, dtype=float)
     fn = np.asarray(contact_force, dtype=float)
-    load = integral(fn)
+    # every integral in one compiled walk (the same numbers as a cumulative sum and
+    # np.interp per quantity, 13 of them)
+    weighted_names = ["mu_s", "mu_d", "v0", "mu_ref"] + ([] if v_rot is None else ["v_rot"])
+    given = {"mu_s": mu_s, "mu_d": mu_d, "v0": v0, "mu_ref": mu_ref, "v_rot": v_rot}
+    rows = [fn, np.asarray(mass, float), 1.0 / np.asarray(ea, float)]
+    for name in weighted_names:
+        values = np.broadcast_to(np.asarray(given[name], float), fn.shape)
+        rows += [values * fn, values]
+    integrals = _cell_integrals(np.ascontiguousarray(np.stack(rows)), h, s_old, s_new)
+    load = integrals[0]
 
-    def weighted(values):
-        by_load = integral(np.asarray(values, float) * fn)
-        by_length = integral(values)
+    def weighted(k):
+        by_load, by_length = integrals[3 + 2 * k], integrals[4 + 2 * k]
         return np.where(load > 0, by_load / np.where(load > 0, load, 1.0), by_length / h_new)
 
-    mass_new = integral(mass) / h_new
-    ea_new = h_new / integral(1.0 / np.asarray(ea, float))
-    mus, mud = weighted(mu_s), weighted(mu_d)
+    mass_new = integrals[1] / h_new
+    ea_new = h_new / integrals[2]
+    mus, mud = weighted(0), weighted(1)
     mud = np.minimum(mud, mus)
-    v0_new = weighted(v0)
+    v0_new = weighted(2)
     tool_nodes = np.array([int(np.argmin(np.abs(s_new - float(np.clip(t - md[0], 0.0, total)))))
                            for t in tool_mds], dtype=np.int64)
     return AxialGrid(md=md[0] + s_new, h=h_new, ea=ea_new, mass=mass_new,
                      contact_force=load / h_new, mu_s=mus, mu_d=mud, v0=v0_new,
-                     mu_ref=weighted(mu_ref), tool_nodes=tool_nodes,
-                     v_rot=None if v_rot is None else weighted(v_rot))
+                     mu_ref=weighted(3), tool_nodes=tool_nodes,
+                     v_rot=None if v_rot is None else weighted(4))
 
 
 # --------------------------------------------------------------------------------------
