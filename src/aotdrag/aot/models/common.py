@@ -133,7 +133,7 @@ def _rotation_average_apriori(v_ax, amp, v_rot, mu_s, mu_d, v0, table, sines, co
             ax[e], tg[e] = _rule(v_ax, 0.0, vr, ms, md, g, table[0], 1)
             continue
         q = _points_needed(v_ax, a, vr, bound, 4.0 * rules) if vr > 0.0 else np.inf
-        k = int(math.ceil(q / 4.0)) - 1 if q < 4.0 * rules else rules
+        k = math.ceil(q / 4.0) - 1 if q < 4.0 * rules else rules
         if k < rules:
             k = max(k, 0)
             ax[e], tg[e] = _rule_sqrt(v_ax, a, vr, ms, md, g, table[k], 2 * (k + 1))
