@@ -463,11 +463,10 @@ def influence_on_string(md, contact_force_e, mu_e, tool_md, force, omega, youngs
     def result(length, whole=False):
         q = float(mean_load(np.asarray(length)))
         lam_f = f / q if q > 0 else math.inf
-        big_l, u_norm = influence_piecewise(lam, lam_f, c)
-        lo, hi = zone(float(big_l))
-        return StringInfluence(float(big_l), f / ea * float(u_norm), lam, lam_f,
-                               regime(lam, lam_f, c), q, tool + float(lo), tool + float(hi),
-                               tool, w, cut, whole)
+        big_l, u_norm, code = _eq11_point(lam, lam_f, c.alpha, c.beta, c.a, c.b)
+        lo, hi = zone(big_l)
+        return StringInfluence(big_l, f / ea * u_norm, lam, lam_f, REGIMES[code], q,
+                               tool + float(lo), tool + float(hi), tool, w, cut, whole)
 
     if f == 0:
         return StringInfluence(0.0, 0.0, lam, 0.0, REGIMES[0], float(load[j]), tool, tool,
