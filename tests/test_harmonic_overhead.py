@@ -133,18 +133,21 @@ def test_compiled_eq11_is_its_three_branches():
 
 def test_cell_integrals_are_cumsum_and_interp_to_the_bit():
     """axial_grid's one walk gives np.diff(np.interp(s_new, s_old, cumsum)) exactly, with
-    new nodes on old nodes, at both ends and between; the integrals add up to the total."""
+    new nodes on old nodes, at both ends, between and beyond the ends; the integrals add up
+    to the total."""
     rng = np.random.default_rng(11)
     h = rng.uniform(0.05, 3.0, 500)
     s_old = np.concatenate([[0.0], np.cumsum(h)])
     s_new = np.unique(np.concatenate([[0.0, s_old[-1]], s_old[rng.integers(0, 500, 40)],
                                       rng.uniform(0.0, s_old[-1], 200)]))
     values = rng.normal(size=(5, h.size))
-    got = _cell_integrals(values, h, s_old, s_new)
-    for row, g in zip(values, got):
-        cum = np.concatenate([[0.0], np.cumsum(row * h)])
-        np.testing.assert_array_equal(g, np.diff(np.interp(s_new, s_old, cum)))
-        assert g.sum() == pytest.approx(np.sum(row * h), rel=1e-12, abs=1e-12)
+    beyond = np.concatenate([[-2.0, -1.0], s_new, [s_old[-1] + 1.0]])
+    for nodes in (s_new, beyond):
+        got = _cell_integrals(np.ascontiguousarray(values.T), h, s_old, nodes)
+        for row, g in zip(values, got):
+            cum = np.concatenate([[0.0], np.cumsum(row * h)])
+            np.testing.assert_array_equal(g, np.diff(np.interp(nodes, s_old, cum)))
+            assert g.sum() == pytest.approx(np.sum(row * h), rel=1e-12, abs=1e-12)
 
 
 def _adaptive_with_rotation(v_ax, amp, v_rot, mu_s, mu_d, v0):

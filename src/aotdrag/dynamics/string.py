@@ -144,44 +144,45 @@ class AxialGrid:
 
 @njit(cache=True, error_model="numpy")
 def _cell_integrals(values, h, s_old, s_new):
-    """Integral over each new element [s_new[i], s_new[i+1]] of each row of ``values`` (per
-    old element of length ``h``, nodes ``s_old``; both grids increasing): the cumulative
-    sum of values times h read at the new nodes by linear interpolation and differenced,
-    with the arithmetic of np.cumsum and np.interp (a sequential sum; slope times
-    x - xp[j] plus fp[j], a node's value where x is on it or beyond an end), so the numbers
-    of ``np.diff(np.interp(s_new, s_old, cumsum))`` to the bit, one walk for every row."""
-    rows, n = values.shape
+    """Integral over each new element [s_new[i], s_new[i+1]] of each column of ``values``
+    (old elements x quantities; per old element of length ``h``, nodes ``s_old``; both
+    grids increasing): the cumulative sum of values times h read at the new nodes by
+    linear interpolation and differenced, with the arithmetic of np.cumsum and np.interp
+    (a sequential sum; slope times x - xp[j] plus fp[j], a node's value where x is on it
+    or beyond an end), so the numbers of ``np.diff(np.interp(s_new, s_old, cumsum))`` to
+    the bit, in one walk along both grids for every quantity."""
+    n, rows = values.shape
     m = s_new.size
-    # np.interp's interval of each new node: s_old[j] <= x < s_old[j + 1]
-    j = np.empty(m, np.int64)
-    k = 0
-    for i in range(m):
-        while k < n and s_old[k + 1] <= s_new[i]:
-            k += 1
-        j[i] = k
     out = np.empty((rows, max(m - 1, 0)))
-    cum = np.empty(n + 1)
-    for r in range(rows):
-        acc = 0.0
-        cum[0] = 0.0
-        for e in range(n):
-            acc += values[r, e] * h[e]
-            cum[e + 1] = acc
-        last = 0.0
-        for i in range(m):
-            x, jj = s_new[i], j[i]
-            if x < s_old[0]:
-                v = cum[0]
-            elif jj >= n:
-                v = cum[n]
-            elif s_old[jj] == x:
-                v = cum[jj]
-            else:
-                v = (cum[jj + 1] - cum[jj]) / (s_old[jj + 1] - s_old[jj]) * (x - s_old[jj]) \
-                    + cum[jj]
+    prev = np.zeros(rows)          # the cumulative sums at s_old[e]
+    nxt = np.empty(rows)           # ... at s_old[e + 1]
+    last = np.zeros(rows)          # the values at the previous new node
+    i = 0
+    while i < m and s_new[i] <= s_old[0]:       # before the first old node: fp[0] = 0
+        if i > 0:
+            for r in range(rows):
+                out[r, i - 1] = 0.0
+        i += 1
+    for e in range(n):
+        for r in range(rows):
+            nxt[r] = prev[r] + values[e, r] * h[e]
+        x0, x1 = s_old[e], s_old[e + 1]
+        while i < m and s_new[i] < x1:
+            x = s_new[i]
+            for r in range(rows):
+                v = prev[r] if x == x0 else (nxt[r] - prev[r]) / (x1 - x0) * (x - x0) + prev[r]
+                if i > 0:
+                    out[r, i - 1] = v - last[r]
+                last[r] = v
+            i += 1
+        for r in range(rows):
+            prev[r] = nxt[r]
+    while i < m:                                # at or beyond the last old node: fp[-1]
+        for r in range(rows):
             if i > 0:
-                out[r, i - 1] = v - last
-            last = v
+                out[r, i - 1] = prev[r] - last[r]
+            last[r] = prev[r]
+        i += 1
     return out
 
 
@@ -228,7 +229,7 @@ def axial_grid(md, h, ea, mass, contact_force, mu_s, mu_d, v0, mu_ref, tool_mds,
     for name in weighted_names:
         values = np.broadcast_to(np.asarray(given[name], float), fn.shape)
         rows += [values * fn, values]
-    integrals = _cell_integrals(np.ascontiguousarray(np.stack(rows)), h, s_old, s_new)
+    integrals = _cell_integrals(np.stack(rows, axis=1), h, s_old, s_new)
     load = integrals[0]
 
     def weighted(k):
