@@ -225,3 +225,18 @@ def test_a_zone_is_reused_only_for_the_same_contact_force():
     fourth = harmonic._string_influence(mesh.md, fn, mesh.mu_s, stronger, *section, None)
     assert fourth == _fresh_influence(mesh.md, fn, mesh.mu_s, stronger, *section, None)
     assert fourth.u_max != first.u_max
+
+
+def test_interp_rows_is_np_interp_to_the_bit():
+    """The harmonic model's one walk for several profiles on the mesh equals np.interp per
+    profile, with mesh points before, on and beyond the grid's nodes (and unsorted points
+    by np.interp itself)."""
+    rng = np.random.default_rng(2)
+    xp = np.cumsum(rng.uniform(0.1, 5.0, 300))
+    x = np.sort(np.concatenate([rng.uniform(xp[0] - 10, xp[-1] + 10, 2000), xp[::7],
+                                [xp[0], xp[-1]]]))
+    rows = [rng.normal(size=xp.size) for _ in range(3)]
+    for pts in (x, x[::-1]):
+        got = harmonic._interp_rows(pts, xp, rows)
+        for g, r in zip(got, rows):
+            np.testing.assert_array_equal(g, np.interp(pts, xp, r))

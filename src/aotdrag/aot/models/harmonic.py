@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 from types import MappingProxyType
 
 import numpy as np
+from numba import njit
 
 from ...dynamics.harmonic_base import R_TOL
 from ...friction import averaged
@@ -199,6 +200,39 @@ def _predictor(settings: HarmonicSettings, warm) -> bool:
     return _pass_eta(settings, warm) != float(settings.eta or HARMONIC_ETA)
 
 
+def _interp_rows(x, xp, rows):
+    """np.interp(x, xp, row) for each of ``rows`` (finite values): one compiled walk
+    (:func:`_interp_walk`) where x is increasing, np.interp per row otherwise."""
+    x, xp = np.asarray(x, float), np.asarray(xp, float)
+    fp = np.ascontiguousarray(np.stack([np.asarray(r, float) for r in rows]))
+    if x.size > 1 and not np.all(x[1:] >= x[:-1]):
+        return np.stack([np.interp(x, xp, r) for r in fp])
+    return _interp_walk(x, xp, fp)
+
+
+@njit(cache=True, error_model="numpy")
+def _interp_walk(x, xp, fp):
+    """np.interp at increasing ``x`` over ``xp`` of every row of ``fp``, its arithmetic
+    (fp[j] where x is on xp[j], the end values beyond the ends, else slope times
+    x - xp[j] plus fp[j]), so its numbers to the bit."""
+    rows, n = fp.shape
+    out = np.empty((rows, x.size))
+    j = 0
+    for i in range(x.size):
+        xi = x[i]
+        while j < n - 1 and xp[j + 1] <= xi:
+            j += 1
+        for r in range(rows):
+            if xi <= xp[0]:
+                out[r, i] = fp[r, 0]
+            elif j >= n - 1 or xp[j] == xi:
+                out[r, i] = fp[r, j]
+            else:
+                out[r, i] = (fp[r, j + 1] - fp[r, j]) / (xp[j + 1] - xp[j]) * (xi - xp[j]) \
+                    + fp[r, j]
+    return out
+
+
 #: The zone numbers of the last few passes (:func:`_string_influence`).
 _INFLUENCE_CACHE: deque = deque(maxlen=8)
 
@@ -236,15 +270,17 @@ def friction(ctx: AotContext) -> AotFriction:
         eta=_pass_eta(s, ctx.warm_start), damping=s.damping,
         predictor=_predictor(s, ctx.warm_start))
     md_e = mesh.md_e
-    vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
-    env_e = np.interp(md_e, grid.md, res.envelope)
+    rows = [res.velocity_amplitude, res.envelope]
     if res.harmonics > 1:
         # several harmonics: the slip is no sinusoid, so Eq. 5 at its peak velocity is not
         # its mean; take the solver's own period mean of Eq. 1 along the synthesised slip,
         # per node over the node's lumped normal force, as the dynamics' coupling does
         from ...dynamics.lumping import coefficient_change
-        change = np.interp(md_e, grid.md, coefficient_change(grid.h, grid.contact_force,
-                                                             res.mean_friction))
+        rows.append(coefficient_change(grid.h, grid.contact_force, res.mean_friction))
+    on_mesh = _interp_rows(md_e, grid.md, rows)
+    vel_e, env_e = on_mesh[0], on_mesh[1]
+    if res.harmonics > 1:
+        change = on_mesh[2]
         mu_ax, mu_t = np.where(fn > 0, mu_ax0 - change, mu_ax0), mu_t0
         if op.rotary_speed > 0:        # the torque: the rotating average at that amplitude
             mu_t = averaged_with_rotation(op.axial_speed, vel_e,
