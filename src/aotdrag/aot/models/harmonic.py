@@ -213,23 +213,30 @@ def _interp_rows(x, xp, rows):
 @njit(cache=True, error_model="numpy")
 def _interp_walk(x, xp, fp):
     """np.interp at increasing ``x`` over ``xp`` of every row of ``fp``, its arithmetic
-    (fp[j] where x is on xp[j], the end values beyond the ends, else slope times
-    x - xp[j] plus fp[j]), so its numbers to the bit."""
+    (fp[j] where x is on xp[j], the end values beyond the ends, else the slope
+    (fp[j+1] - fp[j])/(xp[j+1] - xp[j]) times x - xp[j] plus fp[j]), so its numbers to
+    the bit."""
     rows, n = fp.shape
     out = np.empty((rows, x.size))
+    slope = np.empty((rows, max(n - 1, 0)))
+    for r in range(rows):
+        for k in range(n - 1):
+            slope[r, k] = (fp[r, k + 1] - fp[r, k]) / (xp[k + 1] - xp[k])
     j = 0
     for i in range(x.size):
         xi = x[i]
         while j < n - 1 and xp[j + 1] <= xi:
             j += 1
-        for r in range(rows):
-            if xi <= xp[0]:
+        if xi <= xp[0]:
+            for r in range(rows):
                 out[r, i] = fp[r, 0]
-            elif j >= n - 1 or xp[j] == xi:
+        elif j >= n - 1 or xp[j] == xi:
+            for r in range(rows):
                 out[r, i] = fp[r, j]
-            else:
-                out[r, i] = (fp[r, j + 1] - fp[r, j]) / (xp[j + 1] - xp[j]) * (xi - xp[j]) \
-                    + fp[r, j]
+        else:
+            t = xi - xp[j]
+            for r in range(rows):
+                out[r, i] = slope[r, j] * t + fp[r, j]
     return out
 
 
