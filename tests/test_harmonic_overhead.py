@@ -200,8 +200,9 @@ def test_zones_and_gains_equal_the_adaptive_rule_without_reuse(mode, monkeypatch
 
 
 def test_a_zone_is_reused_only_for_the_same_contact_force():
-    """The harmonic model's zone for the same inputs is the same object; a changed contact
-    force (one element, then all) or tool force gives the fresh answer of
+    """The harmonic model's zone for the same inputs (the contact force to rounding) is the
+    same object and equals a fresh one to 1e-13; a changed contact force (one element,
+    then all, each beyond INFLUENCE_REUSE_TOL) or tool force gives the fresh answer of
     influence_on_string."""
     case = aotdrag.load_case(family()[CHEAP[0]][1])
     r = model.run(case)
@@ -210,21 +211,27 @@ def test_a_zone_is_reused_only_for_the_same_contact_force():
     harmonic._INFLUENCE_CACHE.clear()
     section = common.wave_section(mesh, tool.md, tool.omega)
     first = harmonic._string_influence(mesh.md, fn, mesh.mu_s, tool, *section, None)
-    assert harmonic._string_influence(mesh.md, fn.copy(), mesh.mu_s, tool, *section,
+    assert first == _fresh_influence(mesh.md, fn, mesh.mu_s, tool, *section, None)
+    rounded = fn * (1.0 + 4e-16 * np.random.default_rng(0).standard_normal(fn.size))
+    assert harmonic._string_influence(mesh.md, rounded, mesh.mu_s, tool, *section,
                                       None) is first
-    fn2 = fn.copy()
+    again = _fresh_influence(mesh.md, rounded, mesh.mu_s, tool, *section, None)
+    for key, value in dataclasses.asdict(first).items():
+        other = dataclasses.asdict(again)[key]
+        if isinstance(value, float):
+            assert value == pytest.approx(other, rel=1e-13), key
+        else:
+            assert value == other, key
     k = int(np.argmin(np.abs(mesh.md_e - tool.md)))
-    fn2[k] *= 3.0
-    second = harmonic._string_influence(mesh.md, fn2, mesh.mu_s, tool, *section, None)
-    assert second == _fresh_influence(mesh.md, fn2, mesh.mu_s, tool, *section, None)
-    fn3 = 100.0 * fn
-    third = harmonic._string_influence(mesh.md, fn3, mesh.mu_s, tool, *section, None)
-    assert third == _fresh_influence(mesh.md, fn3, mesh.mu_s, tool, *section, None)
-    assert third.mean_load != first.mean_load
+    for changed in (np.where(np.arange(fn.size) == k, 3.0 * fn, fn), 100.0 * fn,
+                    fn + 1e-12 * fn.max()):
+        zone = harmonic._string_influence(mesh.md, changed, mesh.mu_s, tool, *section, None)
+        assert zone is not first
+        assert zone == _fresh_influence(mesh.md, changed, mesh.mu_s, tool, *section, None)
     stronger = dataclasses.replace(tool, force=2 * tool.force)
-    fourth = harmonic._string_influence(mesh.md, fn, mesh.mu_s, stronger, *section, None)
-    assert fourth == _fresh_influence(mesh.md, fn, mesh.mu_s, stronger, *section, None)
-    assert fourth.u_max != first.u_max
+    zone = harmonic._string_influence(mesh.md, fn, mesh.mu_s, stronger, *section, None)
+    assert zone == _fresh_influence(mesh.md, fn, mesh.mu_s, stronger, *section, None)
+    assert zone.u_max != first.u_max
 
 
 def test_interp_rows_is_np_interp_to_the_bit():

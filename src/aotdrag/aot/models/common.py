@@ -10,8 +10,8 @@ from numba import njit
 
 from ...tnd.operations import friction_split
 
-__all__ = ["ROTATION_BOUND", "ROTATION_QUADRATURE", "averaged_with_rotation", "reference_friction",
-           "wave_section"]
+__all__ = ["ROTATION_BOUND", "ROTATION_QUADRATURE", "averaged_with_rotation",
+           "reference_friction", "wave_section"]
 
 #: Points of the periodic trapezoid rule for the period average with rotation (spectrally
 #: accurate for the smooth integrand obtained when the pipe rotates).
@@ -167,8 +167,8 @@ def _rule(v_ax, amp, vr, ms, md, g, sines, q):
 
 @njit(cache=True, error_model="numpy")
 def _rule_sqrt(v_ax, amp, vr, ms, md, g, sines, q):
-    """:func:`_rule` with |v| as sqrt(va² + vr²) (no overflow below 1e150 m/s; a third
-    faster than hypot, equal to an ulp)."""
+    """:func:`_rule` with |v| as sqrt(va² + vr²) instead of hypot (no overflow below
+    1e150 m/s; equal to an ulp), the a priori rule's."""
     sa = 0.0
     st = 0.0
     for k in range(q):

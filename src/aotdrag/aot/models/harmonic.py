@@ -242,22 +242,34 @@ def _interp_walk(x, xp, fp):
 
 #: The zone numbers of the last few passes (:func:`_string_influence`).
 _INFLUENCE_CACHE: deque = deque(maxlen=8)
+#: A pass's contact force within this of a kept one's (max norm, relative to the kept
+#: one's largest) reuses its zone. Rotating off bottom the passes' contact forces differ
+#: by rounding only (4.6e-17 on the issue-24 lateral: the axial friction is zero but for
+#: the AFT's rounding); the zone's L is Brent's to 1e-12 relative.
+INFLUENCE_REUSE_TOL = 1e-14
 
 
 def _same(kept, a) -> bool:
     return kept.shape == np.shape(a) and np.array_equal(kept, a)
 
 
+def _close(kept, a) -> bool:
+    a = np.asarray(a, float)
+    return kept.shape == a.shape and bool(
+        np.max(np.abs(a - kept), initial=0.0)
+        <= INFLUENCE_REUSE_TOL * np.max(np.abs(kept), initial=0.0))
+
+
 def _string_influence(md, fn, mu, tool, youngs, density, area, constants):
     """Eq. 11's zone of ``tool`` on the string for the Zone report
     (:func:`aotdrag.aot.influence.influence_on_string`), the same object again for the
-    same inputs: a coupling's passes that do not change the contact force (rotating off
-    bottom the axial friction, hence the tension, does not change) and a sweep's points
-    at one depth ask for it again."""
+    same mesh, friction and tool and a contact force within :data:`INFLUENCE_REUSE_TOL`:
+    a coupling's second pass rotating off bottom (the tension does not change) and a
+    sweep's repeated points."""
     key = (float(tool.md), float(tool.force), float(tool.omega), youngs, density, area,
            resolve_constants(constants))
     for k, md0, fn0, mu0, out in list(_INFLUENCE_CACHE):
-        if k == key and _same(md0, md) and _same(fn0, fn) and _same(mu0, mu):
+        if k == key and _same(md0, md) and _same(mu0, mu) and _close(fn0, fn):
             return out
     out = influence_on_string(md, fn, mu, tool.md, tool.force, tool.omega, youngs, density,
                               area, constants=constants)
