@@ -11,13 +11,16 @@ Its chosen numbers (gain, harmonics, eta, grid) are data with their provenance
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 
 import numpy as np
+from numba import njit
 
 from ...dynamics.harmonic_base import R_TOL
 from ...friction import averaged
+from ..constants import resolve_constants
 from ..elements import moving_fraction
 from ..influence import influence_on_string
 from ..zone import Zone
@@ -197,6 +200,84 @@ def _predictor(settings: HarmonicSettings, warm) -> bool:
     return _pass_eta(settings, warm) != float(settings.eta or HARMONIC_ETA)
 
 
+def _interp_rows(x, xp, rows):
+    """np.interp(x, xp, row) for each of ``rows`` (finite values): one compiled walk
+    (:func:`_interp_walk`) where x is increasing, np.interp per row otherwise."""
+    x, xp = np.asarray(x, float), np.asarray(xp, float)
+    fp = np.ascontiguousarray(np.stack([np.asarray(r, float) for r in rows]))
+    if x.size > 1 and not np.all(x[1:] >= x[:-1]):
+        return np.stack([np.interp(x, xp, r) for r in fp])
+    return _interp_walk(x, xp, fp)
+
+
+@njit(cache=True, error_model="numpy")
+def _interp_walk(x, xp, fp):
+    """np.interp at increasing ``x`` over ``xp`` of every row of ``fp``, its arithmetic
+    (fp[j] where x is on xp[j], the end values beyond the ends, else the slope
+    (fp[j+1] - fp[j])/(xp[j+1] - xp[j]) times x - xp[j] plus fp[j]), so its numbers to
+    the bit."""
+    rows, n = fp.shape
+    out = np.empty((rows, x.size))
+    slope = np.empty((rows, max(n - 1, 0)))
+    for r in range(rows):
+        for k in range(n - 1):
+            slope[r, k] = (fp[r, k + 1] - fp[r, k]) / (xp[k + 1] - xp[k])
+    j = 0
+    for i in range(x.size):
+        xi = x[i]
+        while j < n - 1 and xp[j + 1] <= xi:
+            j += 1
+        if xi <= xp[0]:
+            for r in range(rows):
+                out[r, i] = fp[r, 0]
+        elif j >= n - 1 or xp[j] == xi:
+            for r in range(rows):
+                out[r, i] = fp[r, j]
+        else:
+            t = xi - xp[j]
+            for r in range(rows):
+                out[r, i] = slope[r, j] * t + fp[r, j]
+    return out
+
+
+#: The zone numbers of the last few passes (:func:`_string_influence`).
+_INFLUENCE_CACHE: deque = deque(maxlen=8)
+#: A pass's contact force within this of a kept one's (max norm, relative to the kept
+#: one's largest) reuses its zone. Rotating off bottom the passes' contact forces differ
+#: by rounding only (4.6e-17 on the issue-24 lateral: the axial friction is zero but for
+#: the AFT's rounding); the zone's L is Brent's to 1e-12 relative.
+INFLUENCE_REUSE_TOL = 1e-14
+
+
+def _same(kept, a) -> bool:
+    return kept.shape == np.shape(a) and np.array_equal(kept, a)
+
+
+def _close(kept, a) -> bool:
+    a = np.asarray(a, float)
+    return kept.shape == a.shape and bool(
+        np.max(np.abs(a - kept), initial=0.0)
+        <= INFLUENCE_REUSE_TOL * np.max(np.abs(kept), initial=0.0))
+
+
+def _string_influence(md, fn, mu, tool, youngs, density, area, constants):
+    """Eq. 11's zone of ``tool`` on the string for the Zone report
+    (:func:`aotdrag.aot.influence.influence_on_string`), the same object again for the
+    same mesh, friction and tool and a contact force within :data:`INFLUENCE_REUSE_TOL`:
+    a coupling's second pass rotating off bottom (the tension does not change) and a
+    sweep's repeated points."""
+    key = (float(tool.md), float(tool.force), float(tool.omega), youngs, density, area,
+           resolve_constants(constants))
+    for k, md0, fn0, mu0, out in list(_INFLUENCE_CACHE):
+        if k == key and _same(md0, md) and _same(mu0, mu) and _close(fn0, fn):
+            return out
+    out = influence_on_string(md, fn, mu, tool.md, tool.force, tool.omega, youngs, density,
+                              area, constants=constants)
+    _INFLUENCE_CACHE.append((key, np.array(md, float), np.array(fn, float),
+                             np.array(mu, float), out))
+    return out
+
+
 def friction(ctx: AotContext) -> AotFriction:
     """U(x) from the frequency domain, μ̄ per element (module docstring)."""
     mesh, op, s = ctx.mesh, ctx.operation, ctx.settings
@@ -208,15 +289,17 @@ def friction(ctx: AotContext) -> AotFriction:
         eta=_pass_eta(s, ctx.warm_start), damping=s.damping,
         predictor=_predictor(s, ctx.warm_start))
     md_e = mesh.md_e
-    vel_e = np.interp(md_e, grid.md, res.velocity_amplitude)
-    env_e = np.interp(md_e, grid.md, res.envelope)
+    rows = [res.velocity_amplitude, res.envelope]
     if res.harmonics > 1:
         # several harmonics: the slip is no sinusoid, so Eq. 5 at its peak velocity is not
         # its mean; take the solver's own period mean of Eq. 1 along the synthesised slip,
         # per node over the node's lumped normal force, as the dynamics' coupling does
         from ...dynamics.lumping import coefficient_change
-        change = np.interp(md_e, grid.md, coefficient_change(grid.h, grid.contact_force,
-                                                             res.mean_friction))
+        rows.append(coefficient_change(grid.h, grid.contact_force, res.mean_friction))
+    on_mesh = _interp_rows(md_e, grid.md, rows)
+    vel_e, env_e = on_mesh[0], on_mesh[1]
+    if res.harmonics > 1:
+        change = on_mesh[2]
         mu_ax, mu_t = np.where(fn > 0, mu_ax0 - change, mu_ax0), mu_t0
         if op.rotary_speed > 0:        # the torque: the rotating average at that amplitude
             mu_t = averaged_with_rotation(op.axial_speed, vel_e,
@@ -240,8 +323,8 @@ def friction(ctx: AotContext) -> AotFriction:
     zones = []
     for a, t in zip(active, res.tools):
         youngs, density, area = wave_section(mesh, a.md, a.omega)
-        inf = influence_on_string(mesh.md, fn, mesh.mu_s, a.md, a.force, a.omega,
-                                  youngs, density, area, constants=s.constants)
+        inf = _string_influence(mesh.md, np.asarray(fn, float), mesh.mu_s, a, youngs,
+                                density, area, s.constants)
         zones.append(Zone(
             a.name, a.md, model=ctx.kind, force_N=a.force, frequency_Hz=a.frequency,
             length_m=float(t.length_m), u_max_m=float(t.u_max_m), regime=str(inf.regime),
