@@ -459,18 +459,16 @@ def _run_reduced(case, points, reduce, warm=True, reduction=REDUCTION, progress=
 
 
 def _reduced(case, pts, n_work, scheduler, progress, reduce, warm, reduction, local):
-    """:func:`sweep` with ``aot_sweep="reduced"``: here, or whole curves per task (as many
-    tasks as :data:`CHUNKS_PER_WORKER` per worker, the largest curves first)."""
+    """:func:`sweep` with ``aot_sweep="reduced"``: here, or whole curves per task (one
+    curve a task, up to :data:`REDUCED_TASKS_PER_WORKER` a worker, the largest first)."""
     if local:
         return _run_reduced(case, pts, reduce, warm, reduction, progress)
     groups = sorted(curves(pts), key=lambda g: -len(g))
-    # one curve a task, up to REDUCED_TASKS_PER_WORKER a worker: curves differ in cost
-    # (every depth of a resonant curve is solved), so small tasks balance the workers, and
-    # a worker's tasks of one sweep share their meshes (sweep_id)
-    n_tasks = max(_task_count(scheduler, n_work), min(
-        len(groups), REDUCED_TASKS_PER_WORKER * _task_count(scheduler, n_work)
-        // CHUNKS_PER_WORKER))
-    tasks_idx: list[list[int]] = [[] for _ in range(min(n_tasks, len(groups)))]
+    # curves differ in cost (every depth of a resonant curve is solved), so small tasks
+    # balance the workers; a worker's tasks of one sweep share their meshes (sweep_id)
+    workers = _task_count(scheduler, n_work) // CHUNKS_PER_WORKER
+    tasks_idx: list[list[int]] = [[] for _ in range(
+        min(len(groups), REDUCED_TASKS_PER_WORKER * workers))]
     for g in groups:             # each curve to the task with the fewest points so far
         min(tasks_idx, key=len).extend(g)
     sweep_id = uuid.uuid4().hex

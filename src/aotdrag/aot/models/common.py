@@ -136,7 +136,7 @@ def _rotation_average_apriori(v_ax, amp, v_rot, mu_s, mu_d, v0, table, sines, co
         k = math.ceil(q / 4.0) - 1 if q < 4.0 * rules else rules
         if k < rules:
             k = max(k, 0)
-            ax[e], tg[e] = _rule_sqrt(v_ax, a, vr, ms, md, g, table[k], 2 * (k + 1))
+            ax[e], tg[e] = _rule(v_ax, a, vr, ms, md, g, table[k], 2 * (k + 1), True)
         else:
             one[0] = a
             x, t = _rotation_average(v_ax, one, v_rot[e:e + 1], mu_s[e:e + 1],
@@ -146,34 +146,16 @@ def _rotation_average_apriori(v_ax, amp, v_rot, mu_s, mu_d, v0, table, sines, co
 
 
 @njit(cache=True, error_model="numpy")
-def _rule(v_ax, amp, vr, ms, md, g, sines, q):
+def _rule(v_ax, amp, vr, ms, md, g, sines, q, by_sqrt=False):
     """Mean over the first ``q`` of ``sines`` of μ(|v|) v_ax/|v| and μ(|v|) v_rot/|v|
     (Eq. 1, as :func:`aotdrag.friction.coefficient`: the exponential term off where
-    μ_s = μ_d, V0 ≤ 0 read as infinite)."""
+    μ_s = μ_d, V0 ≤ 0 read as infinite). ``by_sqrt``: |v| as sqrt(va² + vr²) instead of
+    hypot (no overflow below 1e150 m/s; equal to an ulp), the a priori rule's."""
     sa = 0.0
     st = 0.0
     for k in range(q):
         va = v_ax + amp * sines[k]
-        sp = math.hypot(va, vr)
-        if sp > 0.0:
-            m = md
-            if ms != md:
-                m = md + (ms - md) * (math.exp(-sp / g) if g > 0.0 else 1.0)
-            m /= sp
-            sa += m * va
-            st += m * vr
-    return sa / q, st / q
-
-
-@njit(cache=True, error_model="numpy")
-def _rule_sqrt(v_ax, amp, vr, ms, md, g, sines, q):
-    """:func:`_rule` with |v| as sqrt(va² + vr²) instead of hypot (no overflow below
-    1e150 m/s; equal to an ulp), the a priori rule's."""
-    sa = 0.0
-    st = 0.0
-    for k in range(q):
-        va = v_ax + amp * sines[k]
-        sp = math.sqrt(va * va + vr * vr)
+        sp = math.sqrt(va * va + vr * vr) if by_sqrt else math.hypot(va, vr)
         if sp > 0.0:
             m = md
             if ms != md:
